@@ -1,0 +1,17 @@
+# rail_planner_add_bench(<name> SOURCES a.cpp)
+function(rail_planner_add_bench name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE rail_planner::core benchmark::benchmark ${ARG_LIBS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/bench ${PROJECT_SOURCE_DIR}/src)
+  get_filename_component(shared "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+  target_compile_definitions(${name} PRIVATE SHARED_DATA_DIR="${shared}"
+    TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/config")
+  rail_planner_set_warnings(${name})
+endfunction()
+
+file(GLOB rail_planner_bench_lists ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+list(SORT rail_planner_bench_lists)
+foreach(list_file ${rail_planner_bench_lists})
+  include(${list_file})
+endforeach()

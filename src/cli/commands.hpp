@@ -1,0 +1,17 @@
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace rail_planner::cli {
+
+// Each command family lives in its own file and registers its subcommands on
+// the top-level app. A subcommand's callback does the work and returns the
+// process exit code through `exitCode()`; errors are thrown and printed by main.
+
+/// Exit code a subcommand callback set (0 when none did).
+int& exitCode();
+
+/// `map info`, `route`, `render` (src/cli/map_commands.cpp)
+void registerMapCommands(CLI::App& app);
+
+}  // namespace rail_planner::cli
