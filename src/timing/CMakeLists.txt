@@ -1,0 +1,3 @@
+target_sources(rail_planner_core PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/window_model.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/route_timing.cpp)

@@ -1,0 +1,3 @@
+rail_planner_add_test(timing_test SOURCES
+  window_model_test.cpp
+  route_timing_test.cpp)
