@@ -37,9 +37,9 @@ std::vector<std::string> Kinematics::problems() const {
     out.push_back("max_robots_per_segment must be >= 1, got " +
                   std::to_string(max_robots_per_segment));
   }
-  if (!std::isfinite(turn_angle_deg) || turn_angle_deg < 0.0 || turn_angle_deg >= 180.0) {
+  if (!std::isfinite(turn_angle_deg) || turn_angle_deg < 0.0 || turn_angle_deg > 180.0) {
     std::ostringstream message;
-    message << "turn_angle_deg must be in [0, 180), got " << turn_angle_deg;
+    message << "turn_angle_deg must be in [0, 180] (180: no pass is a turn), got " << turn_angle_deg;
     out.push_back(message.str());
   }
   return out;

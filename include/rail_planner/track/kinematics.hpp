@@ -16,7 +16,7 @@ struct Kinematics {
   double station_zone_m = 0.5;       ///< L_n: length of a station zone, centred on the station
   double robot_length_m = 0.4;       ///< L_a: length of a robot
   int max_robots_per_segment = 4;    ///< Table 2 / rule 2: cap on robots on one segment
-  double turn_angle_deg = 30.0;      ///< a pass is a turn when the heading changes by more
+  double turn_angle_deg = 30.0;      ///< a pass is a turn when the heading changes by more (180: never)
 
   /// Robots that fit on a segment at once: min(max_robots_per_segment, floor(L / L_n)).
   /// @param length_m segment length
