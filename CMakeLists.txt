@@ -36,6 +36,16 @@ if(RAIL_PLANNER_BUILD_ROS)
     set(RAIL_PLANNER_WITH_ROS ON)
   endif()
 endif()
+if(RAIL_PLANNER_WITH_ROS)
+  # Messages (ros/msg) are declared before catkin_package, as catkin requires.
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ros/messages.cmake)
+    include(ros/messages.cmake)
+  endif()
+  catkin_package(
+    INCLUDE_DIRS include
+    LIBRARIES rail_planner_core
+    CATKIN_DEPENDS roscpp std_msgs geometry_msgs visualization_msgs ${RAIL_PLANNER_ROS_RUN_DEPENDS})
+endif()
 add_feature_info(ROS RAIL_PLANNER_WITH_ROS "ROS 1 node (rosrun rail_planner node)")
 
 set(RAIL_PLANNER_WITH_LCM OFF)
