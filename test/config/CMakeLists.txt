@@ -1,0 +1,2 @@
+rail_planner_add_test(config_test SOURCES
+  shipped_configs_test.cpp)
