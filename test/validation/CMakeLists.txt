@@ -1,0 +1,3 @@
+rail_planner_add_test(validation_test SOURCES
+  validator_test.cpp
+  validator_property_test.cpp)
