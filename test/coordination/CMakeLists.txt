@@ -1,0 +1,2 @@
+rail_planner_add_test(coordination_test SOURCES
+  conflict_detector_test.cpp)
