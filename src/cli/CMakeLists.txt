@@ -2,6 +2,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(rail_planner_cli
   ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/validate_command.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/map_commands.cpp)
 set_target_properties(rail_planner_cli PROPERTIES OUTPUT_NAME rail_planner)
 target_include_directories(rail_planner_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)

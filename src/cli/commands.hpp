@@ -14,4 +14,7 @@ int& exitCode();
 /// `map info`, `route`, `render` (src/cli/map_commands.cpp)
 void registerMapCommands(CLI::App& app);
 
+/// `validate --config FILE plan.json` (src/cli/validate_command.cpp)
+void registerValidateCommand(CLI::App& app);
+
 }  // namespace rail_planner::cli
