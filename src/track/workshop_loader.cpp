@@ -1,5 +1,6 @@
 #include "rail_planner/track/workshop_loader.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -567,6 +568,83 @@ std::vector<RobotSpec> readFleet(Reader& reader, const Fields& top, const TrackR
   return fleet;
 }
 
+/// How many documents a YAML text holds, found without YAML::LoadAll.
+///
+/// yaml-cpp 0.7.0's LoadAll never returns on a stray ',' outside a flow
+/// collection (jbeder/yaml-cpp#1040, fixed upstream in #1319): the parser
+/// then yields a null document without consuming the token, again and again.
+/// We drive the parser ourselves, stop after three documents, and call a
+/// document that starts where the previous one started "stuck".
+struct DocumentScan {
+  int documents = 0;
+  bool stuck = false;
+  YAML::Mark stuck_mark;
+  YAML::Mark second_start;
+};
+
+class DocumentStartRecorder : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    start_ = mark;
+    started_ = true;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+  /// Forgets the last start; returns whether a document started since the last reset.
+  bool reset() {
+    const bool was = started_;
+    started_ = false;
+    return was;
+  }
+  const YAML::Mark& start() const { return start_; }
+
+ private:
+  YAML::Mark start_;
+  bool started_ = false;
+};
+
+/// @throw YAML::Exception on a syntax error
+DocumentScan scanDocuments(const std::string& yaml_text) {
+  std::istringstream in(yaml_text);
+  YAML::Parser parser(in);
+  DocumentStartRecorder recorder;
+  DocumentScan scan;
+  std::optional<int> previous_pos;
+  for (int i = 0; i < 3; ++i) {
+    recorder.reset();
+    if (!parser.HandleNextDocument(recorder)) break;
+    if (!recorder.reset()) break;
+    const YAML::Mark start = recorder.start();
+    if (previous_pos && *previous_pos == start.pos) {
+      scan.stuck = true;
+      scan.stuck_mark = start;
+      return scan;
+    }
+    previous_pos = start.pos;
+    if (++scan.documents == 2) scan.second_start = start;
+  }
+  return scan;
+}
+
+/// "',' " or "byte 0x.." for the character at a mark, for messages.
+std::string describeTokenAt(const std::string& text, const YAML::Mark& mark) {
+  if (mark.pos < 0 || static_cast<std::size_t>(mark.pos) >= text.size()) return "token";
+  const char c = text[static_cast<std::size_t>(mark.pos)];
+  const auto byte = static_cast<unsigned char>(c);
+  if (byte >= 0x21 && byte < 0x7f) return std::string("'") + c + "'";
+  return "byte " + std::to_string(byte);
+}
+
 void readDocument(const YAML::Node& root, const std::string& yaml_text, ProblemCollector& problems,
                   WorkshopConfig& config) {
   Reader reader(problems);
@@ -603,15 +681,21 @@ WorkshopConfig parseWorkshopConfig(const std::string& yaml_text,
   config.source_file = file_name_for_messages;
   config.name = std::filesystem::path(file_name_for_messages).stem().string();
   try {
-    const std::vector<YAML::Node> documents = YAML::LoadAll(yaml_text);
-    if (documents.empty() || (documents.size() == 1 && documents[0].IsNull())) {
-      problems.add("", 0, 0, "the file is empty: expected kinematics, track and fleet");
-    } else if (documents.size() > 1) {
-      problems.add("", 0, 0,
-                   "the file holds " + std::to_string(documents.size()) +
-                       " YAML documents; expected one");
+    const DocumentScan scan = scanDocuments(yaml_text);
+    if (scan.stuck) {
+      problems.add("", lineOf(scan.stuck_mark), columnOf(scan.stuck_mark),
+                   "YAML error: unexpected " + describeTokenAt(yaml_text, scan.stuck_mark) +
+                       " outside a flow collection");
+    } else if (scan.documents > 1) {
+      problems.add("", lineOf(scan.second_start), columnOf(scan.second_start),
+                   "a second YAML document starts here; expected one document");
     } else {
-      readDocument(documents[0], yaml_text, problems, config);
+      const YAML::Node root = scan.documents == 0 ? YAML::Node() : YAML::Load(yaml_text);
+      if (root.IsNull()) {
+        problems.add("", 0, 0, "the file is empty: expected kinematics, track and fleet");
+      } else {
+        readDocument(root, yaml_text, problems, config);
+      }
     }
   } catch (const YAML::Exception& error) {
     // Syntax errors, and (defensively) anything else yaml-cpp throws.

@@ -483,8 +483,18 @@ track:
 TEST(WorkshopLoaderTest, EmptyAndMultiDocumentFiles) {
   expectProblem(errorOf(""), kFile, "", 0, "the file is empty");
   expectProblem(errorOf("# only a comment\n"), kFile, "", 0, "the file is empty");
-  expectProblem(errorOf("a: 1\n---\nb: 2\n"), kFile, "", 0, "2 YAML documents");
+  expectProblem(errorOf("a: 1\n---\nb: 2\n"), kFile, "", 2, "a second YAML document starts here");
+  expectProblem(errorOf("~\n"), kFile, "", 0, "the file is empty");
   expectProblem(errorOf("- 1\n- 2\n"), kFile, "", 1, "expected a mapping, got a list");
+}
+
+// yaml-cpp 0.7.0 loops forever on these in YAML::LoadAll (jbeder/yaml-cpp#1040);
+// test/regression/ replays the fuzzer's input, these pin the message.
+TEST(WorkshopLoaderTest, StrayCommaIsASyntaxErrorNotAHang) {
+  expectProblem(errorOf(","), kFile, "", 1, "YAML error: unexpected ','");
+  expectProblem(errorOf("- a\n,\n"), kFile, "", 2, "YAML error: unexpected ','");
+  expectProblem(errorOf("{a: 1}\n,"), kFile, "", 2, "YAML error: unexpected ','");
+  expectProblem(errorOf("---\n,"), kFile, "", 2, "YAML error: unexpected ','");
 }
 
 TEST(WorkshopLoaderTest, NonStringKey) {
