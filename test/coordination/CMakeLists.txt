@@ -1,2 +1,3 @@
 rail_planner_add_test(coordination_test SOURCES
-  conflict_detector_test.cpp)
+  conflict_detector_test.cpp
+  delay_waiting_test.cpp)
