@@ -33,7 +33,8 @@ Frame makeFrame(const track::TrackMap& map, double width_px, bool has_title) {
   if (map.stationCount() == 0) frame.min_x = frame.min_y = max_x = max_y = 0;
   const double span = std::max({max_x - frame.min_x, max_y - frame.min_y, 1e-9});
   frame.top = has_title ? 56 : 40;
-  frame.scale = (width_px - 2 * frame.margin) / std::max(max_x - frame.min_x, span * 0.25);
+  // The right margin is wider: station labels run to the right of their marker.
+  frame.scale = (width_px - frame.margin - 90.0) / std::max(max_x - frame.min_x, span * 0.25);
   return frame;
 }
 

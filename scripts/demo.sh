@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# The main job on the embedded default: installs what is missing, builds the
+# command line, and runs it on config/workshop_demo.yaml. Outputs go to
+# out/demo/ (override with OUT=...).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$(pwd)
+OUT=${OUT:-$ROOT/out/demo}
+CONFIG=${CONFIG:-$ROOT/config/workshop_demo.yaml}
+
+scripts/install_deps.sh
+
+cmake -S . -B build/demo -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DRAIL_PLANNER_BUILD_ROS=OFF -DRAIL_PLANNER_BUILD_LCM=OFF \
+  -DRAIL_PLANNER_BUILD_TESTS=OFF -DRAIL_PLANNER_BUILD_BENCH=OFF >/dev/null
+cmake --build build/demo --target rail_planner_cli -j "$(nproc)"
+RP=build/demo/src/cli/rail_planner
+mkdir -p "$OUT"
+
+echo
+echo "=== the track: $CONFIG ==="
+$RP map info "$CONFIG"
+$RP render --config "$CONFIG" --out "$OUT/map.svg"
+
+if $RP --help | grep -q '^ *route'; then
+  echo
+  echo "=== a classic Dijkstra route with its Table 1 windows ==="
+  $RP route --config "$CONFIG" --from 92 --to 331 --out "$OUT/route.json"
+fi
+
+if $RP --help | grep -q '^ *plan'; then
+  for scenario in config/scenarios/*.yaml; do
+    name=$(basename "$scenario" .yaml)
+    echo
+    echo "=== scenario $name ==="
+    $RP plan --config "$CONFIG" --scenario "$name" --out "$OUT/$name"
+  done
+fi
+
+echo
+echo "outputs are in $OUT:"
+find "$OUT" -type f | sort | sed "s|^$ROOT/||"
