@@ -1,17 +1,26 @@
-// Links rail_planner::core from an install tree and uses it: builds a small
-// track and checks a route length, so a broken export fails loudly.
+// An outside program that links rail_planner::core from an install tree: it
+// loads a workshop file (exercising the core's private yaml-cpp dependency),
+// times a route through the Table 1 model, and fails loudly on a broken export.
 #include <cstdlib>
 #include <iostream>
 
-#include "rail_planner/track/track_map.hpp"
+#include "rail_planner/timing/route_timing.hpp"
+#include "rail_planner/track/workshop_loader.hpp"
 
-int main() {
-  using namespace rail_planner::track;
-  TrackMap map;
-  map.addStation({1, StationKind::MaterialStation, {0.0, 0.0}, "M1"});
-  map.addStation({2, StationKind::Workstation, {3.0, 4.0}, "W2"});
-  map.addSegment(0, 1);
-  const double length = map.routeLength({0, 1});
-  std::cout << "consumer: " << map.stationCount() << " stations, route length " << length << " m\n";
-  return length == 5.0 ? EXIT_SUCCESS : EXIT_FAILURE;
+int main(int argc, char** argv) {
+  using namespace rail_planner;
+  if (argc != 2) {
+    std::cerr << "usage: consumer WORKSHOP.yaml\n";
+    return EXIT_FAILURE;
+  }
+  const track::WorkshopConfig config = track::loadWorkshopConfig(argv[1]);
+  const auto& map = config.track;
+  if (map.stationCount() < 2 || map.neighbours(0).empty()) return EXIT_FAILURE;
+  const std::vector<common::StationIndex> route{0, map.neighbours(0).front().station};
+  const timing::WindowModel model(config.kinematics);
+  const auto timing = timing::computeRouteTiming(map, model, route, 0.0);
+  std::cout << "consumer: " << config.name << " has " << map.stationCount()
+            << " stations; one segment takes " << timing.travel_time << " s\n";
+  const double expected = map.routeLength(route) / config.kinematics.straight_speed_mps;
+  return std::abs(timing.travel_time - expected) < 1e-9 ? EXIT_SUCCESS : EXIT_FAILURE;
 }
