@@ -1,0 +1,4 @@
+rail_planner_add_test(routing_test SOURCES
+  track_graph_test.cpp
+  classic_dijkstra_test.cpp
+  occupancy_weights_test.cpp)
