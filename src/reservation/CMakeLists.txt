@@ -1,0 +1,2 @@
+target_sources(rail_planner_core PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/reservation_table.cpp)

@@ -1,0 +1,2 @@
+rail_planner_add_test(reservation_test SOURCES
+  reservation_table_test.cpp)
