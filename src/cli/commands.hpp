@@ -14,6 +14,9 @@ int& exitCode();
 /// `map info`, `route`, `render` (src/cli/map_commands.cpp)
 void registerMapCommands(CLI::App& app);
 
+/// `tdoa-experiment`, `locate` (src/cli/uwb_commands.cpp)
+void registerUwbCommands(CLI::App& app);
+
 /// `validate --config FILE plan.json` (src/cli/validate_command.cpp)
 void registerValidateCommand(CLI::App& app);
 
