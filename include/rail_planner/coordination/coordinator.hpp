@@ -1,0 +1,307 @@
+#pragma once
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rail_planner/common/types.hpp"
+#include "rail_planner/coordination/conflict.hpp"
+#include "rail_planner/coordination/conflict_detector.hpp"
+#include "rail_planner/coordination/delay_waiting.hpp"
+#include "rail_planner/reservation/reservation_table.hpp"
+#include "rail_planner/timing/closure.hpp"
+#include "rail_planner/timing/itinerary.hpp"
+#include "rail_planner/track/kinematics.hpp"
+#include "rail_planner/track/track_map.hpp"
+
+namespace rail_planner::planning {
+class TimeWindowPlanner;
+}
+namespace rail_planner::routing {
+class ClassicDijkstra;
+class NodeOccupancy;
+}
+
+namespace rail_planner::coordination {
+
+/// A delivery request: one robot drives from its start to its target.
+struct Request {
+  common::RobotId robot = 0;
+  int priority = 1;                                   ///< >= 1, smaller = higher (ERRATA 10)
+  common::StationIndex start = common::kNoStation;    ///< where it stands from `release` on
+  common::StationIndex goal = common::kNoStation;
+  common::Time release = 0.0;                         ///< from when it stands at the start and may go
+  std::string name;                                   ///< optional label ("r1")
+};
+
+/// How a robot's plan came about.
+enum class Strategy {
+  Initial,       ///< its classic route as planned: it had no conflict to resolve
+  DelayWaiting,  ///< the same route with waits at stations (ERRATA 12a)
+  Replanning,    ///< a new time-windowed route from where it is (ERRATA 12b)
+  Forced,        ///< set by an event and kept: a delay taken as reported, a faulted robot
+  Hold           ///< fallback: no feasible plan, it stands where it is
+};
+
+/// "initial", "delay_waiting", "replanning", "forced", "hold".
+const char* toString(Strategy strategy);
+
+/// What a robot is doing in the plan.
+enum class RobotStatus {
+  Planned,   ///< has an itinerary to its goal
+  Held,      ///< no feasible plan: stands where it is (open-ended hold), retried on later events
+  Faulted,   ///< broke down: priority 0, its track closed until faultCleared()
+  Stranded,  ///< stopped on a segment closed by another robot's fault, resumes with it
+  NoRoute    ///< the track joins no route from its start to its goal: stands at its start
+};
+
+/// "planned", "held", "faulted", "stranded", "no_route".
+const char* toString(RobotStatus status);
+
+/// One strategy's outcome for a robot (a row of the paper's Table 7).
+struct StrategyFigures {
+  bool feasible = false;
+  std::vector<common::StationIndex> route;  ///< the whole route, fixed past included
+  common::Time arrival = common::kInfiniteTime;
+  common::Duration travel_time = common::kInfiniteTime;  ///< arrival − the request's release
+  double distance_m = 0.0;
+  common::Duration waiting = 0.0;
+  std::string reason;  ///< why infeasible
+};
+
+/**
+ * One application of the coordination rule to a lower-priority robot in
+ * conflict (ERRATA 12): both strategies' figures, and which was taken. The
+ * paper's Table 7 is one such record.
+ */
+struct Decision {
+  common::RobotId robot = 0;
+  int priority = 0;
+  Conflict trigger;          ///< the first conflict it had to resolve (with whom, where, when)
+  std::string why;           ///< trigger in words
+  StrategyFigures initial;   ///< the plan that had the conflict
+  StrategyFigures delay_waiting;
+  StrategyFigures replanning;
+  Strategy chosen = Strategy::Initial;  ///< DelayWaiting, Replanning or Hold
+};
+
+/// The time percentages of a Decision, as the report prints them.
+struct StrategyComparison {
+  double delay_time_pct = 0.0;      ///< (delay − initial) / initial travel time, in %
+  double replan_time_pct = 0.0;     ///< (replan − initial) / initial travel time, in %
+  double delay_distance_pct = 0.0;  ///< (delay − initial) / initial distance, in %
+  double replan_distance_pct = 0.0; ///< (replan − initial) / initial distance, in %
+  /// Time saved by the chosen strategy against the other, relative to the other, in %
+  /// (the paper: replanning saves (231.4 − 197.1) / 231.4 = 14.8 %, ERRATA 13).
+  double saving_pct = 0.0;
+};
+
+/// @return the percentages of a decision with both strategies feasible (0 otherwise)
+StrategyComparison compareStrategies(const Decision& decision);
+
+/// The outcome of Coordinator::coordinate(): the paper's "before" and "after".
+struct CoordinationReport {
+  std::vector<timing::Itinerary> before;   ///< each robot on its classic route, no regard to others
+  std::vector<Conflict> conflicts_before;  ///< ConflictDetector on `before`
+  std::vector<timing::Itinerary> after;    ///< the coordinated plan (Coordinator::itineraries())
+  std::vector<Conflict> conflicts_after;   ///< ConflictDetector on `after` (empty unless a fallback failed)
+  std::vector<Decision> decisions;         ///< in the order they were taken
+  std::map<common::RobotId, Strategy> strategy;  ///< how each robot's plan came about
+  std::size_t replans = 0;                 ///< robots re-coordinated (a robot may count twice, see Coordinator)
+};
+
+/// What one event did to one robot.
+struct RobotChange {
+  enum class What { Added, Removed, Delayed, Faulted, Stranded, Resumed, Replanned, Held };
+  common::RobotId robot = 0;
+  What what = What::Replanned;
+  std::string why;                        ///< e.g. "its route crosses segment 1076-1077, closed by robot 3's fault"
+  Strategy strategy = Strategy::Forced;   ///< how its new plan came about
+  common::Time arrival_before = common::kInfiniteTime;
+  common::Time arrival_after = common::kInfiniteTime;
+  std::optional<Decision> decision;       ///< when the coordination rule was applied
+};
+
+/// "added", "removed", "delayed", "faulted", "stranded", "resumed", "replanned", "held".
+const char* toString(RobotChange::What what);
+
+/// What an event changed and why. Robots not listed keep their itineraries bit for bit.
+struct EventResult {
+  std::string event;                     ///< e.g. "fault of robot 3 at 40.000 s"
+  common::Time time = 0.0;               ///< the event's "now"
+  std::vector<Conflict> conflicts_before;  ///< the event's conflicts before re-coordination
+  std::vector<Conflict> conflicts_after;   ///< what is left (empty unless physically unavoidable)
+  std::vector<RobotChange> changes;
+  /// The robots whose plan was re-coordinated (subset of changes).
+  std::vector<common::RobotId> replanned() const;
+};
+
+/// Settings of a Coordinator.
+struct CoordinatorOptions {
+  /// Planner time limit per call (the planner's own default: none).
+  double planner_time_limit_s = common::kInfiniteTime;
+  /// Planner expansion cap per call (0: none).
+  std::size_t planner_max_expansions = 0;
+  /// Goal tables the planner caches (0: the planner's default for the map).
+  std::size_t goal_cache_capacity = 0;
+  /// After every event, run the full ConflictDetector on the whole fleet into
+  /// EventResult::conflicts_after (O(fleet); off for real-time use, where
+  /// conflicts_after covers the changed robots only).
+  bool verify_whole_fleet = false;
+};
+
+/**
+ * The paper's conflict coordination (Section 2.1.4, ERRATA 10-12) as a stateful
+ * fleet coordinator with incremental events.
+ *
+ * coordinate(): every robot gets its classic Dijkstra route (fastest, Table 1
+ * times), planned without regard to the others; the ConflictDetector lists the
+ * conflicts ("before"). Then robots are taken in priority order (priority, then
+ * id). Robot r keeps its route when it has no conflict with the robots before
+ * it; otherwise it is the lower-priority party of every conflict it has with
+ * them and computes (a) delay waiting: the same route with the least station
+ * waits that make it conflict-free (scheduleFixedRoute), and (b) replanning:
+ * planning::TimeWindowPlanner from where it is, both against a reservation
+ * table holding the robots before it; it takes the earlier arrival (ties: the
+ * shorter distance, then delay waiting, which keeps the route). The higher
+ * robot never changes. Every robot stands at its start from its release, so
+ * the table also holds the start windows [release, release + t_0] of the
+ * robots not yet planned: a higher robot cannot drive through a robot that is
+ * standing there (such a higher robot resolves that conflict itself).
+ *
+ * Termination: the robots are processed in a fixed order and each plan is
+ * conflict-free against all robots before it, which never change again; so
+ * after robot k the first k robots are conflict-free among themselves, and the
+ * fleet is conflict-free after n steps. The fallback can send a robot back
+ * once: when a robot r has no feasible plan at all (e.g. a higher robot passes
+ * its start before r can leave it), r stands where it is (an open-ended hold:
+ * it is planned before the robots that block it) and every robot already
+ * planned that conflicts with the hold is re-coordinated around it; a robot is
+ * held at most once per call, so there are at most n holds, each re-queueing at
+ * most n robots: at most n(n+1) re-coordinations, each a finite search. At the
+ * end every held robot is tried once more against the whole fleet; if it still
+ * has no plan it stays Held (reported, never a plan with conflicts).
+ *
+ * Events (robotLate, robotFault, faultCleared, addRequest, removeRobot) work
+ * from "now": what each robot has done by then, and the station it is in (or
+ * driving into), is fixed. The event's robot gets a tentative plan; the robots
+ * whose plans conflict with what is fixed (its stopped body, its closures, its
+ * delayed window) must change whatever their priority; for the rest of its
+ * tentative plan the priority rule decides: if it conflicts with a higher
+ * robot, the event's robot re-coordinates, otherwise the lower robots in
+ * conflict with it do. The affected robots re-coordinate in priority order,
+ * each against everything else in the table (the unaffected robots' plans,
+ * the affected ones already re-planned, the fixed parts of the others), so no
+ * new conflict arises and no other robot is touched: unaffected itineraries
+ * stay bit for bit. Termination as above (each affected robot once, plus the
+ * bounded fallback).
+ *
+ * Copying a Coordinator snapshots its state (the planner is shared).
+ */
+class Coordinator {
+ public:
+  /**
+   * @param map the track (referenced; must outlive the coordinator)
+   * @param kinematics the Table 1 parameters
+   * @param options planner limits
+   * @throw std::invalid_argument on invalid kinematics or a segment shorter than L_a + L_n
+   */
+  Coordinator(const track::TrackMap& map, const track::Kinematics& kinematics,
+              CoordinatorOptions options = {});
+  ~Coordinator();
+  Coordinator(const Coordinator&);
+  Coordinator& operator=(const Coordinator&);
+  Coordinator(Coordinator&&) noexcept;
+  Coordinator& operator=(Coordinator&&) noexcept;
+
+  /**
+   * Plans a fleet from scratch (see the class comment). Replaces any state.
+   * @param requests one per robot; robot ids unique, starts distinct
+   * @return before/after itineraries, conflicts and the decisions
+   * @throw std::invalid_argument on duplicate ids or starts, a priority < 1,
+   *        a non-finite release
+   * @throw std::out_of_range on a station index outside the map
+   */
+  CoordinationReport coordinate(const std::vector<Request>& requests);
+
+  /**
+   * A robot reports that it will leave a station later than planned.
+   * @param robot the late robot
+   * @param where a station of its remaining route: it keeps its plan up to
+   *        there and leaves it `delay` later
+   * @param delay how much later, > 0
+   * @param now when it is known; default: when the robot comes into `where`
+   * @return the changes
+   * @throw std::invalid_argument when the robot is unknown or not Planned,
+   *        `where` is not on its remaining route, delay <= 0, or now is
+   *        earlier than a previous event
+   */
+  EventResult robotLate(common::RobotId robot, common::StationIndex where, common::Duration delay,
+                        std::optional<common::Time> now = std::nullopt);
+
+  /**
+   * A robot breaks down where it is at `now`: priority 0, the station zone or
+   * segment it is on closed (timing::Closure with cause = robot) until
+   * faultCleared(); every robot whose plan crosses it is re-coordinated.
+   * @throw std::invalid_argument on an unknown or already faulted robot, or a time going back
+   */
+  EventResult robotFault(common::RobotId robot, common::Time now);
+
+  /**
+   * The fault is cleared: its closures are lifted, it gets its priority back
+   * and is re-coordinated from where it stopped (robots stranded behind it too).
+   * @throw std::invalid_argument when the robot is not faulted, or a time going back
+   */
+  EventResult faultCleared(common::RobotId robot, common::Time now);
+
+  /**
+   * A new request: a new robot appears at its start at max(now, release), or a
+   * robot parked at its goal sets off again (its itinerary is continued).
+   * @throw std::invalid_argument when the robot is underway or the start is not
+   *        where it stands, or the start is taken, or a time going back
+   */
+  EventResult addRequest(const Request& request, common::Time now);
+
+  /**
+   * A robot leaves the fleet (taken off the track): its reservations go; no
+   * other robot has to change. Held robots are tried again.
+   * @throw std::invalid_argument on an unknown robot, or a time going back
+   */
+  EventResult removeRobot(common::RobotId robot, common::Time now);
+
+  // ------------------------------------------------------------------ state --
+
+  /// Every robot's itinerary, by robot id; a robot resumed after a fault on a
+  /// segment contributes its earlier pieces too (a validator treats each piece
+  /// as its own itinerary).
+  std::vector<timing::Itinerary> itineraries() const;
+  /// The current itinerary of a robot. @throw std::invalid_argument when unknown
+  const timing::Itinerary& itinerary(common::RobotId robot) const;
+  /// The closures in force (faults).
+  const std::vector<timing::Closure>& closures() const;
+  /// @throw std::invalid_argument when unknown
+  RobotStatus status(common::RobotId robot) const;
+  /// The robot's priority now (0 while faulted). @throw std::invalid_argument when unknown
+  int priority(common::RobotId robot) const;
+  /// How the robot's current plan came about. @throw std::invalid_argument when unknown
+  Strategy strategy(common::RobotId robot) const;
+  /// The request a robot is serving. @throw std::invalid_argument when unknown
+  const Request& request(common::RobotId robot) const;
+  /// The robot ids, ascending.
+  std::vector<common::RobotId> robots() const;
+  /// The reservations (all robots' plans and the closures).
+  const reservation::ReservationTable& table() const;
+  /// The time of the last event (−inf before any).
+  common::Time now() const;
+
+  const track::TrackMap& map() const;
+  const track::Kinematics& kinematics() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace rail_planner::coordination

@@ -1,0 +1,1357 @@
+// The coordination rule of the paper (Section 2.1.4, ERRATA 10-12) and the
+// incremental events. See coordinator.hpp for the algorithm and its
+// termination argument; the comments here say how each piece does its part.
+#include "rail_planner/coordination/coordinator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+#include <stdexcept>
+#include <unordered_set>
+
+#include "coordination/internal/itinerary_spans.hpp"
+#include "rail_planner/planning/time_window_planner.hpp"
+#include "rail_planner/routing/classic_dijkstra.hpp"
+#include "rail_planner/routing/occupancy_weights.hpp"
+#include "rail_planner/timing/route_timing.hpp"
+
+namespace rail_planner::coordination {
+
+using common::Duration;
+using common::kInfiniteTime;
+using common::kNoStation;
+using common::RobotId;
+using common::StationIndex;
+using common::Time;
+
+const char* toString(Strategy strategy) {
+  switch (strategy) {
+    case Strategy::Initial: return "initial";
+    case Strategy::DelayWaiting: return "delay_waiting";
+    case Strategy::Replanning: return "replanning";
+    case Strategy::Forced: return "forced";
+    case Strategy::Hold: return "hold";
+  }
+  return "initial";
+}
+
+const char* toString(RobotStatus status) {
+  switch (status) {
+    case RobotStatus::Planned: return "planned";
+    case RobotStatus::Held: return "held";
+    case RobotStatus::Faulted: return "faulted";
+    case RobotStatus::Stranded: return "stranded";
+    case RobotStatus::NoRoute: return "no_route";
+  }
+  return "planned";
+}
+
+const char* toString(RobotChange::What what) {
+  switch (what) {
+    case RobotChange::What::Added: return "added";
+    case RobotChange::What::Removed: return "removed";
+    case RobotChange::What::Delayed: return "delayed";
+    case RobotChange::What::Faulted: return "faulted";
+    case RobotChange::What::Stranded: return "stranded";
+    case RobotChange::What::Resumed: return "resumed";
+    case RobotChange::What::Replanned: return "replanned";
+    case RobotChange::What::Held: return "held";
+  }
+  return "replanned";
+}
+
+std::vector<RobotId> EventResult::replanned() const {
+  std::vector<RobotId> out;
+  for (const RobotChange& change : changes) {
+    if (change.decision) out.push_back(change.robot);
+  }
+  return out;
+}
+
+StrategyComparison compareStrategies(const Decision& d) {
+  StrategyComparison c;
+  if (!d.delay_waiting.feasible || !d.replanning.feasible) return c;
+  const auto pct = [](double value, double reference) {
+    return reference > 0.0 ? 100.0 * (value - reference) / reference : 0.0;
+  };
+  c.delay_time_pct = pct(d.delay_waiting.travel_time, d.initial.travel_time);
+  c.replan_time_pct = pct(d.replanning.travel_time, d.initial.travel_time);
+  c.delay_distance_pct = pct(d.delay_waiting.distance_m, d.initial.distance_m);
+  c.replan_distance_pct = pct(d.replanning.distance_m, d.initial.distance_m);
+  const bool replanned = d.chosen == Strategy::Replanning;
+  const double chosen = replanned ? d.replanning.travel_time : d.delay_waiting.travel_time;
+  const double other = replanned ? d.delay_waiting.travel_time : d.replanning.travel_time;
+  c.saving_pct = other > 0.0 ? 100.0 * (other - chosen) / other : 0.0;
+  return c;
+}
+
+namespace {
+
+/// Arrivals closer than this are a tie (then the shorter distance decides).
+constexpr Duration kTieTolerance = 1e-6;
+
+std::string fmt(Time t) {
+  if (std::isinf(t)) return t > 0 ? "inf" : "-inf";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.1f", t);
+  return buffer;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- state ----
+
+struct RobotRecord {
+  Request request;
+  int priority = 1;  // effective: 0 while faulted
+  RobotStatus status = RobotStatus::Planned;
+  Strategy strategy = Strategy::Initial;
+  timing::Itinerary itinerary;
+  std::vector<timing::Itinerary> pieces;        // earlier pieces (a stop on a segment)
+  std::vector<StationIndex> intended_route;     // the whole route it means to drive
+  StationIndex late_station = kNoStation;       // robotLate(): it may not leave there before
+  Time late_until = -kInfiniteTime;
+  // A stop on open track (fault or stranded): where it drives on to, how long it still needs.
+  bool stopped_on_segment = false;
+  StationIndex stop_next = kNoStation;
+  common::SegmentIndex stop_segment = common::kNoSegment;
+  Duration stop_remaining = 0.0;
+  Time stop_time = 0.0;
+  RobotId stranded_by = -1;
+
+  bool fixed() const {
+    return status == RobotStatus::Faulted || status == RobotStatus::Stranded ||
+           status == RobotStatus::NoRoute;
+  }
+};
+
+struct Coordinator::State {
+  State(const track::TrackMap& m, const track::Kinematics& k, CoordinatorOptions o)
+      : map(&m),
+        kinematics(k),
+        options(o),
+        model(k),
+        detector(m, k),
+        table(m, k),
+        empty_table(m, k),
+        dijkstra(std::make_shared<routing::ClassicDijkstra>(m, k)) {}
+
+  const track::TrackMap* map;
+  track::Kinematics kinematics;
+  CoordinatorOptions options;
+  timing::WindowModel model;
+  ConflictDetector detector;
+  reservation::ReservationTable table;
+  reservation::ReservationTable empty_table;  // unobstructed timings
+  std::shared_ptr<routing::ClassicDijkstra> dijkstra;
+  std::shared_ptr<planning::TimeWindowPlanner> planner;
+  std::shared_ptr<routing::NodeOccupancy> occupancy;
+  std::map<RobotId, RobotRecord> robots;
+  Time now = -kInfiniteTime;
+
+  // ---------------------------------------------------------- helpers ----
+
+  using Rank = std::pair<int, RobotId>;
+  Rank rank(const RobotRecord& r) const { return {r.priority, r.request.robot}; }
+  Rank rank(RobotId id) const { return rank(robots.at(id)); }
+
+  RobotRecord& record(RobotId id, const char* method) {
+    const auto it = robots.find(id);
+    if (it == robots.end()) {
+      throw std::invalid_argument(std::string("[Coordinator::") + method + "] unknown robot " +
+                                  std::to_string(id));
+    }
+    return it->second;
+  }
+
+  std::string sid(StationIndex s) const { return std::to_string(map->station(s).id); }
+
+  std::string place(const Conflict& c) const {
+    if (c.atStation()) return "station " + sid(c.station);
+    if (c.from != kNoStation) return "segment " + sid(c.from) + "-" + sid(c.to);
+    return "the track";
+  }
+
+  void ensurePlanner(const std::vector<std::vector<StationIndex>>& routes) {
+    occupancy = std::make_shared<routing::NodeOccupancy>(
+        routing::NodeOccupancy::fromRoutes(map->stationCount(), routes));
+    planning::PlannerWeights weights;
+    weights.occupancy = occupancy->occupancies();
+    planner = std::make_shared<planning::TimeWindowPlanner>(
+        planning::TimeWindowPlanner::Configuration(*map, kinematics, std::move(weights)),
+        options.goal_cache_capacity);
+  }
+
+  void ensurePlanner() {
+    if (!planner) ensurePlanner({});
+  }
+
+  void fill(timing::Itinerary& itinerary, Time release) const {
+    fillItineraryMetrics(*map, model, itinerary, release, occupancy.get());
+  }
+
+  /// The Table 1 timing of a route from a standing start, no regard to others.
+  timing::Itinerary unobstructed(const RobotRecord& r, const Anchor& anchor,
+                                 const std::vector<StationIndex>& route) const {
+    const auto schedule = scheduleFixedRoute(*map, model, empty_table, anchor, route,
+                                             r.request.robot, r.request.priority, occupancy.get());
+    return schedule.itinerary;
+  }
+
+  Anchor startAnchor(const RobotRecord& r) const {
+    Anchor anchor;
+    anchor.station = r.request.start;
+    anchor.t_in = r.request.release;
+    anchor.earliest_departure = r.request.release;
+    anchor.release = r.request.release;
+    return anchor;
+  }
+
+  static StrategyFigures figures(const timing::Itinerary& it) {
+    StrategyFigures f;
+    f.feasible = !it.empty();
+    f.route = it.route();
+    f.arrival = it.arrival;
+    f.travel_time = it.travel_time;
+    f.distance_m = it.distance_m;
+    f.waiting = it.waiting;
+    return f;
+  }
+
+  /// Where a robot stands at `now`: the index of the visit whose zone it is in
+  /// with its front not yet out, or that it is driving into.
+  struct Position {
+    std::size_t index = 0;
+    Anchor anchor;
+    Time commit_until = 0.0;  // the least it holds the anchor zone
+    bool at_goal = false;
+  };
+
+  Position position(const RobotRecord& r, Time t) const {
+    Position p;
+    const auto& visits = r.itinerary.visits;
+    const auto route = r.itinerary.route();
+    const auto kinds = internal::passKinds(*map, model, route);
+    std::size_t k = 0;
+    for (; k + 1 < visits.size(); ++k) {
+      if (t <= visits[k].t_out - model.bodyLag(kinds[k])) break;
+    }
+    p.index = k;
+    p.at_goal = k + 1 == visits.size();
+    p.anchor.prefix.assign(visits.begin(), visits.begin() + static_cast<std::ptrdiff_t>(k));
+    p.anchor.station = visits[k].station;
+    p.anchor.t_in = visits[k].t_in;
+    p.anchor.earliest_departure = std::max(t, r.request.release);
+    if (r.late_station == visits[k].station) {
+      p.anchor.earliest_departure = std::max(p.anchor.earliest_departure, r.late_until);
+    }
+    p.anchor.release = r.request.release;
+    if (p.at_goal) {
+      p.commit_until = kInfiniteTime;
+    } else {
+      const Duration least = k == 0 ? model.startExit()
+                                    : std::min(model.straightPass(), model.turnPass());
+      p.commit_until = std::max({t, visits[k].t_in + least, r.request.release,
+                                 r.late_station == visits[k].station ? r.late_until : -kInfiniteTime});
+      p.commit_until = std::min(p.commit_until, visits[k].t_out);
+      p.commit_until = std::max(p.commit_until, visits[k].t_in);
+    }
+    return p;
+  }
+
+  /// What of a robot's itinerary can no longer change at `t`.
+  timing::Itinerary committed(const RobotRecord& r, Time t) const {
+    if (r.fixed() || r.status == RobotStatus::Held || r.itinerary.empty()) return r.itinerary;
+    const Position p = position(r, t);
+    if (p.at_goal) return r.itinerary;
+    timing::Itinerary c = r.itinerary;
+    c.visits.resize(p.index + 1);
+    c.visits.back().t_out = p.commit_until;
+    return c;
+  }
+
+  /// The route it means to drive from its position on.
+  std::vector<StationIndex> routeFrom(const RobotRecord& r, const Position& p) const {
+    const std::vector<StationIndex>& full =
+        r.intended_route.empty() ? r.itinerary.route() : r.intended_route;
+    // The intended route shares the itinerary's stations up to the anchor.
+    if (full.size() > p.index && full[p.index] == p.anchor.station) {
+      return std::vector<StationIndex>(full.begin() + static_cast<std::ptrdiff_t>(p.index), full.end());
+    }
+    const auto route = r.itinerary.route();
+    return std::vector<StationIndex>(route.begin() + static_cast<std::ptrdiff_t>(p.index), route.end());
+  }
+
+  // ------------------------------------------------------------ decide ----
+
+  /// The coordination rule for one robot against everything in the table
+  /// (which must not hold the robot): delay waiting on `route`, replanning
+  /// from the anchor; the earlier arrival wins, ties the shorter distance.
+  std::pair<Decision, timing::Itinerary> decide(const RobotRecord& r, const Anchor& anchor,
+                                                const std::vector<StationIndex>& route,
+                                                const timing::Itinerary& initial,
+                                                const Conflict& trigger, std::string why) {
+    ensurePlanner();
+    Decision d;
+    d.robot = r.request.robot;
+    d.priority = r.priority;
+    d.trigger = trigger;
+    d.why = std::move(why);
+    d.initial = figures(initial);
+
+    timing::Itinerary waited;
+    const auto dw = scheduleFixedRoute(*map, model, table, anchor, route, r.request.robot,
+                                       r.request.priority, occupancy.get());
+    if (dw) {
+      waited = dw.itinerary;
+      d.delay_waiting = figures(waited);
+    } else {
+      d.delay_waiting.reason = dw.reason;
+      d.delay_waiting.route = anchor.prefix.empty() ? route : initial.route();
+    }
+
+    timing::Itinerary replanned;
+    planning::PlanRequest request;
+    request.robot = r.request.robot;
+    request.priority = r.request.priority;
+    request.start = anchor.station;
+    request.goal = r.request.goal;
+    request.standing_since = anchor.t_in;
+    request.release_time = std::max(anchor.t_in, anchor.earliest_departure - model.startExit());
+    planning::TimeWindowPlanner::Options limits;
+    limits.time_limit_s = options.planner_time_limit_s;
+    limits.max_expansions = options.planner_max_expansions;
+    const auto planned = planner->plan(request, table, limits);
+    if (planned) {
+      // Exact times for the whole route (the fixed past decides the pass at
+      // the anchor, which the planner sees as a start).
+      const auto timed = scheduleFixedRoute(*map, model, table, anchor, planned.itinerary.route(),
+                                            r.request.robot, r.request.priority, occupancy.get());
+      if (timed) {
+        replanned = timed.itinerary;
+        d.replanning = figures(replanned);
+      } else {
+        d.replanning.reason = "the planner's route " + timed.reason;
+      }
+    } else {
+      d.replanning.reason = std::string("planner: ") + planned.toString() +
+                            (planned.message.empty() ? "" : " (" + planned.message + ")");
+    }
+
+    if (d.delay_waiting.feasible && d.replanning.feasible) {
+      const double a = d.delay_waiting.arrival;
+      const double b = d.replanning.arrival;
+      bool take_replan = b < a - kTieTolerance;
+      if (std::abs(a - b) <= kTieTolerance) take_replan = d.replanning.distance_m < d.delay_waiting.distance_m - 1e-9;
+      d.chosen = take_replan ? Strategy::Replanning : Strategy::DelayWaiting;
+    } else if (d.delay_waiting.feasible) {
+      d.chosen = Strategy::DelayWaiting;
+    } else if (d.replanning.feasible) {
+      d.chosen = Strategy::Replanning;
+    } else {
+      d.chosen = Strategy::Hold;
+      return {d, timing::Itinerary{}};
+    }
+    return {d, d.chosen == Strategy::Replanning ? replanned : waited};
+  }
+
+  /// An open-ended hold at the robot's position: it stays where it is.
+  timing::Itinerary holdAt(const RobotRecord& r, const Anchor& anchor) const {
+    timing::Itinerary hold;
+    hold.robot = r.request.robot;
+    hold.priority = r.request.priority;
+    hold.visits = anchor.prefix;
+    hold.visits.push_back({anchor.station, anchor.t_in, kInfiniteTime});
+    timing::Itinerary filled = hold;
+    fillItineraryMetrics(*map, model, filled, r.request.release, occupancy.get());
+    return filled;
+  }
+
+  // ------------------------------------------------------------- queue ----
+
+  /// Re-coordinates the queued robots in rank order against the table (see
+  /// the header). The queued robots' full plans must not be in the table (their
+  /// fixed parts are). Records decisions into `decisions` and changes into
+  /// `result` (when given).
+  struct Work {
+    std::string why;
+    Conflict trigger;
+    bool has_trigger = false;
+  };
+
+  void processQueue(std::map<Rank, Work>& queue, Time t, std::vector<Decision>* decisions,
+                    EventResult* result, std::map<RobotId, Strategy>* strategies, bool initial) {
+    std::set<RobotId> held_now;
+    while (!queue.empty()) {
+      const auto it = queue.begin();
+      const RobotId id = it->first.second;
+      Work work = it->second;
+      queue.erase(it);
+      RobotRecord& r = robots.at(id);
+      table.release(id);
+      if (r.fixed() || r.itinerary.empty()) {
+        table.reserve(r.itinerary);
+        continue;
+      }
+      const Position p = initial ? Position{0, startAnchor(r), r.request.release, false} : position(r, t);
+      // A fixed part that meets closed track cannot be avoided: the robot stops too.
+      if (!initial && r.status != RobotStatus::Held) {
+        const auto fixed_part = committed(r, t);
+        const auto hits = detector.conflictsWith(fixed_part, table);
+        const auto closure = std::find_if(hits.begin(), hits.end(), [](const Conflict& c) {
+          return c.kind == ConflictKind::Closure;
+        });
+        if (closure != hits.end()) {
+          strand(r, t, closure->robots.size() > 1 ? closure->robots[1] : -1, queue, result);
+          continue;
+        }
+      }
+      const auto conflicts = detector.conflictsWith(r.itinerary, table);
+      if (conflicts.empty() && r.status != RobotStatus::Held) {
+        table.reserve(r.itinerary);
+        continue;
+      }
+      const Conflict trigger = conflicts.empty() ? Conflict{} : conflicts.front();
+      std::string why = work.why;
+      if (why.empty() && !conflicts.empty()) why = describeConflict(id, trigger);
+      const Time arrival_before = r.itinerary.arrival;
+      const bool was_held = r.status == RobotStatus::Held;
+      const auto route = p.at_goal ? std::vector<StationIndex>{p.anchor.station} : routeFrom(r, p);
+      auto [decision, chosen] = decide(r, p.anchor, route, r.itinerary,
+                                       work.has_trigger ? work.trigger : trigger, why);
+      if (decision.chosen != Strategy::Hold) {
+        r.itinerary = chosen;
+        r.status = RobotStatus::Planned;
+        r.strategy = decision.chosen;
+        r.intended_route = chosen.route();
+        table.reserve(r.itinerary);
+        if (decisions) decisions->push_back(decision);
+        if (strategies) (*strategies)[id] = decision.chosen;
+        if (result) {
+          RobotChange change;
+          change.robot = id;
+          change.what = was_held ? RobotChange::What::Resumed : RobotChange::What::Replanned;
+          change.why = why;
+          change.strategy = decision.chosen;
+          change.arrival_before = arrival_before;
+          change.arrival_after = r.itinerary.arrival;
+          change.decision = decision;
+          upsertChange(*result, change);
+        }
+        continue;
+      }
+      // Fallback: no feasible plan. It stands where it is (planned before the
+      // robots that block it), and those are re-coordinated around it.
+      if (decisions) decisions->push_back(decision);
+      if (strategies) (*strategies)[id] = Strategy::Hold;
+      const bool first_hold = held_now.insert(id).second;
+      r.status = RobotStatus::Held;
+      r.strategy = Strategy::Hold;
+      if (r.intended_route.empty()) r.intended_route = r.itinerary.route();
+      r.itinerary = holdAt(r, p.anchor);
+      if (result) {
+        RobotChange change;
+        change.robot = id;
+        change.what = RobotChange::What::Held;
+        change.why = why + "; no feasible plan (delay waiting: " + decision.delay_waiting.reason +
+                     "; replanning: " + decision.replanning.reason + "), it stands at station " +
+                     sid(p.anchor.station);
+        change.strategy = Strategy::Hold;
+        change.arrival_before = arrival_before;
+        change.arrival_after = kInfiniteTime;
+        change.decision = decision;
+        upsertChange(*result, change);
+      }
+      if (!first_hold) {
+        table.reserve(r.itinerary);
+        continue;
+      }
+      const auto blocked = detector.conflictsWith(r.itinerary, table);
+      table.reserve(r.itinerary);
+      for (const Conflict& c : blocked) {
+        for (std::size_t i = 1; i < c.robots.size(); ++i) {
+          const RobotId other = c.robots[i];
+          const auto found = robots.find(other);
+          if (found == robots.end() || found->second.fixed() || other == id) continue;
+          if (found->second.status == RobotStatus::Held) continue;
+          if (queue.count(rank(found->second))) continue;
+          table.release(other);
+          table.reserve(initial ? startWindow(found->second) : committed(found->second, t));
+          Work w;
+          w.why = "robot " + std::to_string(id) + " has no feasible plan and stands at station " +
+                  sid(p.anchor.station) + " on its route";
+          w.trigger = c;
+          w.has_trigger = true;
+          queue.emplace(rank(found->second), w);
+        }
+      }
+    }
+  }
+
+  std::string describeConflict(RobotId id, const Conflict& c) const {
+    std::string others;
+    for (const RobotId other : c.robots) {
+      if (other == id) continue;
+      if (!others.empty()) others += ", ";
+      others += std::to_string(other);
+    }
+    std::string text = std::string(toString(c.kind)) + " conflict";
+    if (!others.empty()) text += " with robot " + others;
+    text += " at " + place(c) + " at " + fmt(c.t_begin) + " s";
+    return text;
+  }
+
+  static void upsertChange(EventResult& result, const RobotChange& change) {
+    for (RobotChange& existing : result.changes) {
+      if (existing.robot == change.robot) {
+        const Time before = existing.arrival_before;
+        const auto what = existing.what;
+        existing = change;
+        existing.arrival_before = before;
+        // Keep the event's own reason (delayed, added, resumed) in front.
+        if (what == RobotChange::What::Delayed || what == RobotChange::What::Added ||
+            what == RobotChange::What::Resumed) {
+          existing.what = change.what == RobotChange::What::Held ? RobotChange::What::Held : what;
+        }
+        return;
+      }
+    }
+    result.changes.push_back(change);
+  }
+
+  timing::Itinerary startWindow(const RobotRecord& r) const {
+    timing::Itinerary w;
+    w.robot = r.request.robot;
+    w.priority = r.request.priority;
+    w.visits = {{r.request.start, r.request.release, r.request.release + model.startExit()}};
+    return w;
+  }
+
+  // -------------------------------------------------------------- stops ----
+
+  struct Stop {
+    timing::Itinerary itinerary;
+    std::vector<timing::Closure> closures;
+  };
+
+  /// Stops a robot where it is at `t`: the itinerary ends there (open-ended in
+  /// a zone; at the last station left when on open track) and everything its
+  /// body covers is closed from `t` on, with the robot as the cause.
+  Stop stopAt(RobotRecord& r, Time t) const {
+    Stop stop;
+    const auto& visits = r.itinerary.visits;
+    const auto spans = internal::deriveSpans(*map, model, r.itinerary);
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < visits.size(); ++i) {
+      if (visits[i].t_in <= t) k = i;
+    }
+    const bool in_zone = t <= visits[k].t_out || k + 1 == visits.size();
+    const auto closeStation = [&](StationIndex s) {
+      timing::Closure c;
+      c.resource = timing::Closure::Resource::Station;
+      c.index = s;
+      c.from = t;
+      c.cause = r.request.robot;
+      stop.closures.push_back(c);
+    };
+    const auto closeSegment = [&](common::SegmentIndex g) {
+      timing::Closure c;
+      c.resource = timing::Closure::Resource::Segment;
+      c.index = g;
+      c.from = t;
+      c.cause = r.request.robot;
+      stop.closures.push_back(c);
+    };
+    stop.itinerary = r.itinerary;
+    stop.itinerary.visits.resize(k + 1);
+    const auto full_route = r.intended_route.empty() ? r.itinerary.route() : r.intended_route;
+    if (in_zone) {
+      stop.itinerary.visits.back().t_out = kInfiniteTime;
+      closeStation(visits[k].station);
+      // Its body may still reach onto the segment it came by or leaves by.
+      for (const auto& passage : spans.passages) {
+        if (passage.enter <= t && t <= passage.exit) closeSegment(passage.segment);
+      }
+      r.stopped_on_segment = false;
+      if (full_route.size() > k) {
+        r.intended_route.assign(full_route.begin(), full_route.end());
+      }
+    } else {
+      const auto& passage = spans.passages[k];
+      closeSegment(passage.segment);
+      r.stopped_on_segment = true;
+      r.stop_next = visits[k + 1].station;
+      r.stop_segment = passage.segment;
+      r.stop_remaining = visits[k + 1].t_in - t;
+      r.stop_time = t;
+      // It will restart from the station it was driving into.
+      const auto route = r.itinerary.route();
+      r.intended_route.assign(route.begin() + static_cast<std::ptrdiff_t>(k + 1), route.end());
+    }
+    fillItineraryMetrics(*map, model, stop.itinerary, r.request.release, occupancy.get());
+    return stop;
+  }
+
+  /// The robots (other than the cause) whose reservations meet a closure.
+  std::vector<RobotId> robotsMeeting(const timing::Closure& closure) const {
+    std::vector<RobotId> out;
+    const Duration tol = common::kTimeEpsilon;
+    const auto meets = [&](Time start, Time end) {
+      if (end - start > tol) return start < closure.until - tol && end > closure.from + tol;
+      return start >= closure.from - tol && start < closure.until - tol;
+    };
+    if (closure.resource == timing::Closure::Resource::Station) {
+      for (const auto& hold : table.stationHolds(closure.index)) {
+        if (hold.kind == reservation::HoldKind::Closure || hold.robot == closure.cause) continue;
+        if (meets(hold.t_in, hold.t_out)) out.push_back(hold.robot);
+      }
+    } else {
+      const track::Segment& segment = map->segment(closure.index);
+      for (const StationIndex from : {segment.a, segment.b}) {
+        for (const auto& passage : table.passages(closure.index, from)) {
+          if (passage.robot == closure.cause) continue;
+          if (meets(passage.enter, passage.exit)) out.push_back(passage.robot);
+        }
+      }
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
+
+  /// A robot whose fixed part meets closed track stops where it is, like a
+  /// fault of its own (it resumes when the cause is cleared).
+  void strand(RobotRecord& r, Time t, RobotId cause, std::map<Rank, Work>& queue,
+              EventResult* result) {
+    const Time arrival_before = r.itinerary.arrival;
+    Stop stop = stopAt(r, t);
+    r.itinerary = stop.itinerary;
+    r.status = RobotStatus::Stranded;
+    r.strategy = Strategy::Forced;
+    r.stranded_by = cause;
+    table.reserve(r.itinerary);
+    for (const auto& closure : stop.closures) {
+      table.addClosure(closure);
+      for (const RobotId other : robotsMeeting(closure)) {
+        const auto found = robots.find(other);
+        if (found == robots.end() || found->second.fixed() || queue.count(rank(found->second))) continue;
+        table.release(other);
+        table.reserve(committed(found->second, t));
+        Work w;
+        w.why = "its route crosses " + resourceName(closure) + ", where robot " +
+                std::to_string(r.request.robot) + " is stranded";
+        queue.emplace(rank(found->second), w);
+      }
+    }
+    if (result) {
+      RobotChange change;
+      change.robot = r.request.robot;
+      change.what = RobotChange::What::Stranded;
+      change.why = "it was already driving onto the track closed by robot " + std::to_string(cause) +
+                   "'s fault and stops there";
+      change.strategy = Strategy::Forced;
+      change.arrival_before = arrival_before;
+      change.arrival_after = kInfiniteTime;
+      upsertChange(*result, change);
+    }
+  }
+
+  std::string resourceName(const timing::Closure& c) const {
+    if (c.resource == timing::Closure::Resource::Station) return "station " + sid(c.index);
+    const track::Segment& s = map->segment(c.index);
+    return "segment " + sid(s.a) + "-" + sid(s.b);
+  }
+
+  // ------------------------------------------------------------ events ----
+
+  void advance(Time t, const char* method) {
+    if (!std::isfinite(t)) {
+      throw std::invalid_argument(std::string("[Coordinator::") + method + "] time must be finite");
+    }
+    if (t < now) {
+      throw std::invalid_argument(std::string("[Coordinator::") + method + "] time " + fmt(t) +
+                                  " s is before the last event's " + fmt(now) + " s");
+    }
+    now = t;
+  }
+
+  /// Retries every held robot once, against the whole fleet (it is planned
+  /// after everyone); one that is still infeasible stays held.
+  void retryHeld(Time t, EventResult* result) {
+    std::vector<RobotId> held;
+    for (const auto& [id, r] : robots) {
+      if (r.status == RobotStatus::Held) held.push_back(id);
+    }
+    std::sort(held.begin(), held.end(),
+              [&](RobotId a, RobotId b) { return rank(a) < rank(b); });
+    for (const RobotId id : held) retry(robots.at(id), t, result);
+  }
+
+  void retry(RobotRecord& r, Time t, EventResult* result) {
+    table.release(r.request.robot);
+    const Position p = position(r, t);
+    const auto& route = r.intended_route;
+    std::vector<StationIndex> from_anchor{p.anchor.station};
+    if (route.size() > p.index && route[p.index] == p.anchor.station) {
+      from_anchor.assign(route.begin() + static_cast<std::ptrdiff_t>(p.index), route.end());
+    }
+    if (from_anchor.back() != r.request.goal) {
+      const auto classic = dijkstra->fastest(p.anchor.station, r.request.goal);
+      if (classic) from_anchor = classic.stations;
+    }
+    auto [decision, chosen] = decide(r, p.anchor, from_anchor, r.itinerary, Conflict{},
+                                     "retried: it had no feasible plan");
+    if (decision.chosen == Strategy::Hold) {
+      table.reserve(r.itinerary);
+      return;
+    }
+    const Time arrival_before = r.itinerary.arrival;
+    r.itinerary = chosen;
+    r.status = RobotStatus::Planned;
+    r.strategy = decision.chosen;
+    r.intended_route = chosen.route();
+    table.reserve(r.itinerary);
+    if (result) {
+      RobotChange change;
+      change.robot = r.request.robot;
+      change.what = RobotChange::What::Resumed;
+      change.why = decision.why;
+      change.strategy = decision.chosen;
+      change.arrival_before = arrival_before;
+      change.arrival_after = r.itinerary.arrival;
+      change.decision = decision;
+      upsertChange(*result, change);
+    }
+  }
+
+  /// conflicts_after: the changed robots against the table (cheap), or the
+  /// whole fleet when asked.
+  void finish(EventResult& result) {
+    if (options.verify_whole_fleet) {
+      std::vector<timing::Itinerary> all;
+      for (const auto& [id, r] : robots) {
+        all.insert(all.end(), r.pieces.begin(), r.pieces.end());
+        all.push_back(r.itinerary);
+      }
+      result.conflicts_after = detector.detect(all, table.closures());
+      return;
+    }
+    for (const RobotChange& change : result.changes) {
+      const auto found = robots.find(change.robot);
+      if (found == robots.end()) continue;
+      for (const Conflict& c : detector.conflictsWith(found->second.itinerary, table)) {
+        result.conflicts_after.push_back(c);
+      }
+    }
+  }
+
+  /// The tentative plan of an event's robot meets the fleet: decide who yields
+  /// and re-coordinate them (robotLate, addRequest).
+  void applyTentative(RobotRecord& x, const timing::Itinerary& tentative, Time t,
+                      EventResult& result, const std::string& what_happened) {
+    const RobotId id = x.request.robot;
+    table.release(id);
+    x.itinerary = tentative;
+    x.intended_route = tentative.route();
+    const timing::Itinerary fixed_part = committed(x, t);
+    std::map<Rank, Work> queue;
+    std::vector<timing::Itinerary> involved{tentative};
+    std::set<RobotId> involved_ids{id};
+    const auto involve = [&](RobotId other) {
+      const auto found = robots.find(other);
+      if (found != robots.end() && involved_ids.insert(other).second) {
+        involved.push_back(found->second.itinerary);
+      }
+    };
+    // 1. Whoever meets its fixed part must change, whatever the priority.
+    for (const Conflict& c : detector.conflictsWith(fixed_part, table)) {
+      for (std::size_t i = 1; i < c.robots.size(); ++i) {
+        const auto found = robots.find(c.robots[i]);
+        if (found == robots.end() || found->second.fixed()) continue;
+        involve(c.robots[i]);
+        if (queue.count(rank(found->second))) continue;
+        Work w;
+        w.why = describeConflict(found->first, c) + " with robot " + std::to_string(id) +
+                ", which " + what_happened;
+        w.trigger = c;
+        w.has_trigger = true;
+        queue.emplace(rank(found->second), w);
+      }
+    }
+    // 2. The rest of its plan: the priority rule.
+    bool yields = false;
+    Conflict yield_trigger;
+    std::vector<std::pair<RobotId, Conflict>> lower;
+    for (const Conflict& c : detector.conflictsWith(tentative, table)) {
+      bool other_wins = c.kind == ConflictKind::Closure;
+      for (std::size_t i = 1; i < c.robots.size(); ++i) {
+        const auto found = robots.find(c.robots[i]);
+        if (found == robots.end()) continue;
+        const RobotRecord& o = found->second;
+        involve(o.request.robot);
+        if (queue.count(rank(o))) continue;  // it changes anyway
+        if (o.fixed() || o.status == RobotStatus::Held || rank(o) < rank(x) ||
+            !detector.detect({tentative, committed(o, t)}).empty()) {
+          other_wins = true;
+        } else {
+          lower.emplace_back(o.request.robot, c);
+        }
+      }
+      if (other_wins && !yields) {
+        yields = true;
+        yield_trigger = c;
+      }
+    }
+    if (yields) {
+      Work w;
+      w.why = describeConflict(id, yield_trigger);
+      w.trigger = yield_trigger;
+      w.has_trigger = true;
+      queue.emplace(rank(x), w);
+    } else {
+      for (const auto& [other, c] : lower) {
+        const RobotRecord& o = robots.at(other);
+        if (queue.count(rank(o))) continue;
+        Work w;
+        w.why = describeConflict(other, c) + " with robot " + std::to_string(id) + ", which " +
+                what_happened + " and has the higher priority";
+        w.trigger = c;
+        w.has_trigger = true;
+        queue.emplace(rank(o), w);
+      }
+    }
+    result.conflicts_before = detector.detect(involved, table.closures());
+    for (const auto& [key, work] : queue) {
+      if (key.second == id) continue;
+      table.release(key.second);
+      table.reserve(committed(robots.at(key.second), t));
+    }
+    table.reserve(yields ? fixed_part : tentative);
+    processQueue(queue, t, nullptr, &result, nullptr, false);
+    retryHeld(t, &result);
+    finish(result);
+  }
+};
+
+// ---------------------------------------------------------- Coordinator ----
+
+Coordinator::Coordinator(const track::TrackMap& map, const track::Kinematics& kinematics,
+                         CoordinatorOptions options)
+    : state_(std::make_unique<State>(map, kinematics, options)) {}
+Coordinator::~Coordinator() = default;
+Coordinator::Coordinator(const Coordinator& other)
+    : state_(std::make_unique<State>(*other.state_)) {}
+Coordinator& Coordinator::operator=(const Coordinator& other) {
+  if (this != &other) state_ = std::make_unique<State>(*other.state_);
+  return *this;
+}
+Coordinator::Coordinator(Coordinator&&) noexcept = default;
+Coordinator& Coordinator::operator=(Coordinator&&) noexcept = default;
+
+CoordinationReport Coordinator::coordinate(const std::vector<Request>& requests) {
+  State& s = *state_;
+  s.robots.clear();
+  s.table = reservation::ReservationTable(*s.map, s.kinematics);
+  s.now = -kInfiniteTime;
+  std::unordered_set<StationIndex> starts;
+  for (const Request& q : requests) {
+    if (q.start >= s.map->stationCount() || q.goal >= s.map->stationCount()) {
+      throw std::out_of_range("[Coordinator::coordinate] robot " + std::to_string(q.robot) +
+                              ": start or goal outside the map");
+    }
+    if (q.priority < 1) {
+      throw std::invalid_argument("[Coordinator::coordinate] robot " + std::to_string(q.robot) +
+                                  ": priority must be >= 1 (0 is for faults)");
+    }
+    if (!std::isfinite(q.release)) {
+      throw std::invalid_argument("[Coordinator::coordinate] robot " + std::to_string(q.robot) +
+                                  ": release must be finite");
+    }
+    if (s.robots.count(q.robot)) {
+      throw std::invalid_argument("[Coordinator::coordinate] duplicate robot id " + std::to_string(q.robot));
+    }
+    if (!starts.insert(q.start).second) {
+      throw std::invalid_argument("[Coordinator::coordinate] two robots start at station " + s.sid(q.start));
+    }
+    RobotRecord r;
+    r.request = q;
+    r.priority = q.priority;
+    s.robots.emplace(q.robot, std::move(r));
+  }
+
+  // Before: each robot on its classic route, no regard to the others.
+  CoordinationReport report;
+  std::vector<std::vector<StationIndex>> routes;
+  for (auto& [id, r] : s.robots) {
+    const auto classic = s.dijkstra->fastest(r.request.start, r.request.goal);
+    if (!classic) {
+      r.status = RobotStatus::NoRoute;
+      r.strategy = Strategy::Hold;
+      r.itinerary.robot = id;
+      r.itinerary.priority = r.request.priority;
+      r.itinerary.visits = {{r.request.start, r.request.release, kInfiniteTime}};
+      continue;
+    }
+    r.intended_route = classic.stations;
+    routes.push_back(classic.stations);
+  }
+  s.ensurePlanner(routes);
+  for (auto& [id, r] : s.robots) {
+    if (r.status != RobotStatus::NoRoute) {
+      r.itinerary = s.unobstructed(r, s.startAnchor(r), r.intended_route);
+    } else {
+      s.fill(r.itinerary, r.request.release);
+    }
+    report.before.push_back(r.itinerary);
+    report.strategy[id] = r.status == RobotStatus::NoRoute ? Strategy::Hold : Strategy::Initial;
+  }
+  report.conflicts_before = s.detector.detect(report.before);
+
+  // Every robot stands at its start from its release: those windows are fixed.
+  std::map<State::Rank, State::Work> queue;
+  for (auto& [id, r] : s.robots) {
+    if (r.status == RobotStatus::NoRoute) {
+      s.table.reserve(r.itinerary);
+      continue;
+    }
+    s.table.reserve(s.startWindow(r));
+    queue.emplace(s.rank(r), State::Work{});
+  }
+  s.processQueue(queue, -kInfiniteTime, &report.decisions, nullptr, &report.strategy, true);
+  // Held robots get one more try, planned after everyone.
+  for (auto& [id, r] : s.robots) {
+    if (r.status != RobotStatus::Held) continue;
+    s.table.release(id);
+    auto [decision, chosen] = s.decide(r, s.startAnchor(r), r.intended_route, r.itinerary,
+                                       Conflict{}, "retried after the robots it blocked");
+    if (decision.chosen != Strategy::Hold) {
+      r.itinerary = chosen;
+      r.status = RobotStatus::Planned;
+      r.strategy = decision.chosen;
+      r.intended_route = chosen.route();
+      report.strategy[id] = decision.chosen;
+      report.decisions.push_back(decision);
+    }
+    s.table.reserve(r.itinerary);
+  }
+  report.replans = report.decisions.size();
+  report.after = itineraries();
+  report.conflicts_after = s.detector.detect(report.after, s.table.closures());
+  return report;
+}
+
+EventResult Coordinator::robotLate(RobotId robot, StationIndex where, Duration delay,
+                                   std::optional<Time> now) {
+  State& s = *state_;
+  RobotRecord& x = s.record(robot, "robotLate");
+  if (x.status != RobotStatus::Planned) {
+    throw std::invalid_argument("[Coordinator::robotLate] robot " + std::to_string(robot) + " is " +
+                                toString(x.status) + ", not underway");
+  }
+  if (!(delay > 0.0) || !std::isfinite(delay)) {
+    throw std::invalid_argument("[Coordinator::robotLate] delay must be finite and > 0");
+  }
+  const auto& visits = x.itinerary.visits;
+  std::size_t w = visits.size();
+  for (std::size_t i = 0; i + 1 < visits.size(); ++i) {
+    if (visits[i].station == where && (!now || visits[i].t_out >= *now)) {
+      w = i;
+      break;
+    }
+  }
+  if (w == visits.size()) {
+    throw std::invalid_argument("[Coordinator::robotLate] station " +
+                                (where < s.map->stationCount() ? s.sid(where) : std::to_string(where)) +
+                                " is not on robot " + std::to_string(robot) +
+                                "'s remaining route (before its goal)");
+  }
+  const Time t = now.value_or(visits[w].t_in);
+  if (s.position(x, t).index != w) {
+    throw std::invalid_argument("[Coordinator::robotLate] at " + fmt(t) + " s robot " +
+                                std::to_string(robot) + " is not at, nor driving into, station " +
+                                s.sid(where));
+  }
+  s.advance(t, "robotLate");
+  EventResult result;
+  result.event = "robot " + std::to_string(robot) + " late by " + fmt(delay) + " s at station " +
+                 s.sid(where) + " (known at " + fmt(t) + " s)";
+  result.time = t;
+  // Tentative: the same plan, leaving `where` `delay` later.
+  timing::Itinerary tentative = x.itinerary;
+  tentative.visits[w].t_out += delay;
+  for (std::size_t i = w + 1; i < tentative.visits.size(); ++i) {
+    tentative.visits[i].t_in += delay;
+    if (tentative.visits[i].t_out != kInfiniteTime) tentative.visits[i].t_out += delay;
+  }
+  s.fill(tentative, x.request.release);
+  x.late_station = where;
+  x.late_until = x.itinerary.visits[w].t_out + delay;
+  RobotChange change;
+  change.robot = robot;
+  change.what = RobotChange::What::Delayed;
+  change.why = "it leaves station " + s.sid(where) + " " + fmt(delay) + " s later than planned";
+  change.strategy = Strategy::Forced;
+  change.arrival_before = x.itinerary.arrival;
+  change.arrival_after = tentative.arrival;
+  result.changes.push_back(change);
+  x.strategy = Strategy::Forced;
+  s.applyTentative(x, tentative, t, result, "is late at station " + s.sid(where));
+  for (RobotChange& c : result.changes) {
+    if (c.robot == robot) c.arrival_after = s.robots.at(robot).itinerary.arrival;
+  }
+  return result;
+}
+
+EventResult Coordinator::robotFault(RobotId robot, Time now) {
+  State& s = *state_;
+  RobotRecord& x = s.record(robot, "robotFault");
+  if (x.status == RobotStatus::Faulted) {
+    throw std::invalid_argument("[Coordinator::robotFault] robot " + std::to_string(robot) +
+                                " is already faulted");
+  }
+  s.advance(now, "robotFault");
+  EventResult result;
+  result.event = "fault of robot " + std::to_string(robot) + " at " + fmt(now) + " s";
+  result.time = now;
+  const Time arrival_before = x.itinerary.arrival;
+  if (x.status == RobotStatus::Stranded) {
+    // Already stopped: it is now a fault of its own (its closures stay).
+    x.status = RobotStatus::Faulted;
+    x.priority = 0;
+    x.stranded_by = -1;
+    return result;
+  }
+  State::Stop stop = s.stopAt(x, now);
+  x.itinerary = stop.itinerary;
+  x.status = RobotStatus::Faulted;
+  x.priority = 0;
+  x.strategy = Strategy::Forced;
+  x.late_station = kNoStation;
+  s.table.release(robot);
+  s.table.reserve(x.itinerary);
+  std::map<State::Rank, State::Work> queue;
+  std::vector<timing::Itinerary> involved{x.itinerary};
+  for (const auto& closure : stop.closures) {
+    s.table.addClosure(closure);
+    for (const RobotId other : s.robotsMeeting(closure)) {
+      const auto found = s.robots.find(other);
+      if (found == s.robots.end() || found->second.fixed()) continue;
+      if (queue.count(s.rank(found->second))) continue;
+      State::Work w;
+      w.why = "its route crosses " + s.resourceName(closure) + ", closed by robot " +
+              std::to_string(robot) + "'s fault";
+      queue.emplace(s.rank(found->second), w);
+      involved.push_back(found->second.itinerary);
+    }
+  }
+  // Anyone else meeting the stopped robot itself (its open-ended hold).
+  for (const Conflict& c : s.detector.conflictsWith(x.itinerary, s.table)) {
+    for (std::size_t i = 1; i < c.robots.size(); ++i) {
+      const auto found = s.robots.find(c.robots[i]);
+      if (found == s.robots.end() || found->second.fixed()) continue;
+      if (queue.count(s.rank(found->second))) continue;
+      State::Work w;
+      w.why = "it would drive through robot " + std::to_string(robot) + ", stopped at " + s.place(c);
+      queue.emplace(s.rank(found->second), w);
+      involved.push_back(found->second.itinerary);
+    }
+  }
+  result.conflicts_before = s.detector.detect(involved, s.table.closures());
+  RobotChange change;
+  change.robot = robot;
+  change.what = RobotChange::What::Faulted;
+  change.why = "broke down; priority 0, " + [&] {
+    std::string closed;
+    for (const auto& c : stop.closures) closed += (closed.empty() ? "" : ", ") + s.resourceName(c);
+    return closed;
+  }() + " closed";
+  change.strategy = Strategy::Forced;
+  change.arrival_before = arrival_before;
+  change.arrival_after = kInfiniteTime;
+  result.changes.push_back(change);
+  for (const auto& [key, work] : queue) {
+    s.table.release(key.second);
+    s.table.reserve(s.committed(s.robots.at(key.second), now));
+  }
+  s.processQueue(queue, now, nullptr, &result, nullptr, false);
+  s.retryHeld(now, &result);
+  s.finish(result);
+  return result;
+}
+
+EventResult Coordinator::faultCleared(RobotId robot, Time now) {
+  State& s = *state_;
+  RobotRecord& x = s.record(robot, "faultCleared");
+  if (x.status != RobotStatus::Faulted) {
+    throw std::invalid_argument("[Coordinator::faultCleared] robot " + std::to_string(robot) +
+                                " is not faulted");
+  }
+  s.advance(now, "faultCleared");
+  EventResult result;
+  result.event = "fault of robot " + std::to_string(robot) + " cleared at " + fmt(now) + " s";
+  result.time = now;
+  s.table.removeClosures(robot);
+  // The robot, then those stranded behind it, in the order they stand.
+  std::vector<RobotId> resume{robot};
+  for (auto& [id, r] : s.robots) {
+    if (r.status == RobotStatus::Stranded && r.stranded_by == robot) resume.push_back(id);
+  }
+  std::sort(resume.begin() + 1, resume.end(), [&](RobotId a, RobotId b) {
+    return s.robots.at(a).stop_remaining < s.robots.at(b).stop_remaining;
+  });
+  for (const RobotId id : resume) {
+    RobotRecord& r = s.robots.at(id);
+    if (id != robot) s.table.removeClosures(id);
+    r.priority = r.request.priority;
+    r.status = RobotStatus::Planned;
+    r.stranded_by = -1;
+    s.table.release(id);
+    const Time arrival_before = r.itinerary.arrival;
+    Anchor anchor;
+    std::vector<StationIndex> route = r.intended_route;
+    if (!r.stopped_on_segment) {
+      const State::Position p = s.position(r, now);
+      anchor = p.anchor;
+      anchor.earliest_departure = std::max(now, anchor.earliest_departure);
+      const std::size_t k = anchor.prefix.size();
+      if (route.size() > k && route[k] == anchor.station) {
+        route.erase(route.begin(), route.begin() + static_cast<std::ptrdiff_t>(k));
+      } else {
+        route = {anchor.station};
+      }
+    } else {
+      // It drives on into the station it was heading for, once that is free;
+      // until its rear is in that zone the segment stays closed for others.
+      const Time earliest = now + r.stop_remaining;
+      Time arrive = earliest;
+      for (std::size_t g = s.table.firstGapEndingAfter(r.stop_next, earliest + s.model.startExit());
+           g < s.table.gapCount(r.stop_next); ++g) {
+        const auto gap = s.table.gap(r.stop_next, g);
+        if (gap.start > gap.end) continue;
+        const Time candidate = std::max(earliest, gap.start);
+        if (candidate + s.model.startExit() <= gap.end) {
+          arrive = candidate;
+          break;
+        }
+      }
+      timing::Closure rest;
+      rest.resource = timing::Closure::Resource::Segment;
+      rest.index = r.stop_segment;
+      rest.from = r.stop_time;
+      rest.until = arrive + s.model.bodyLag(timing::PassKind::Straight);
+      rest.cause = id;
+      s.table.addClosure(rest);
+      r.pieces.push_back(r.itinerary);
+      anchor.station = r.stop_next;
+      anchor.t_in = arrive;
+      anchor.earliest_departure = arrive;
+      anchor.release = r.request.release;
+      r.itinerary = s.holdAt(r, anchor);
+      r.stopped_on_segment = false;
+    }
+    if (route.empty() || route.front() != anchor.station) route = {anchor.station};
+    if (route.size() < 2 && anchor.station != r.request.goal) {
+      const auto classic = s.dijkstra->fastest(anchor.station, r.request.goal);
+      if (classic) route = classic.stations;
+    }
+    const timing::Itinerary initial = s.unobstructed(r, anchor, route);
+    RobotChange change;
+    change.robot = id;
+    change.what = RobotChange::What::Resumed;
+    change.why = id == robot ? "its fault was cleared; it carries on from station " + s.sid(anchor.station)
+                             : "robot " + std::to_string(robot) + "'s fault was cleared; it carries on";
+    change.arrival_before = arrival_before;
+    if (anchor.station == r.request.goal) {
+      // Stopped at its goal: it simply stays parked there.
+      r.itinerary = s.holdAt(r, anchor);
+      r.strategy = Strategy::Forced;
+      change.strategy = Strategy::Forced;
+      s.table.reserve(r.itinerary);
+      change.arrival_after = r.itinerary.arrival;
+      result.changes.push_back(change);
+      continue;
+    }
+    auto [decision, chosen] = s.decide(r, anchor, route, initial, Conflict{}, change.why);
+    if (decision.chosen == Strategy::Hold) {
+      r.status = RobotStatus::Held;
+      r.strategy = Strategy::Hold;
+      r.intended_route = route;
+      r.itinerary = s.holdAt(r, anchor);
+      change.what = RobotChange::What::Held;
+    } else {
+      r.itinerary = chosen;
+      r.strategy = decision.chosen;
+      r.intended_route = chosen.route();
+    }
+    change.strategy = r.strategy;
+    change.arrival_after = r.itinerary.arrival;
+    change.decision = decision;
+    result.changes.push_back(change);
+    if (r.status == RobotStatus::Held) {
+      // Its hold may block others: re-coordinate them around it.
+      std::map<State::Rank, State::Work> queue;
+      for (const Conflict& c : s.detector.conflictsWith(r.itinerary, s.table)) {
+        for (std::size_t i = 1; i < c.robots.size(); ++i) {
+          const auto found = s.robots.find(c.robots[i]);
+          if (found == s.robots.end() || found->second.fixed()) continue;
+          State::Work w;
+          w.why = "robot " + std::to_string(id) + " has no feasible plan and stands at station " +
+                  s.sid(anchor.station);
+          queue.emplace(s.rank(found->second), w);
+        }
+      }
+      s.table.reserve(r.itinerary);
+      for (const auto& [key, work] : queue) {
+        s.table.release(key.second);
+        s.table.reserve(s.committed(s.robots.at(key.second), now));
+      }
+      s.processQueue(queue, now, nullptr, &result, nullptr, false);
+    } else {
+      s.table.reserve(r.itinerary);
+    }
+  }
+  s.retryHeld(now, &result);
+  s.finish(result);
+  return result;
+}
+
+EventResult Coordinator::addRequest(const Request& request, Time now) {
+  State& s = *state_;
+  if (request.start >= s.map->stationCount() || request.goal >= s.map->stationCount()) {
+    throw std::out_of_range("[Coordinator::addRequest] start or goal outside the map");
+  }
+  if (request.priority < 1 || !std::isfinite(request.release)) {
+    throw std::invalid_argument("[Coordinator::addRequest] priority must be >= 1, release finite");
+  }
+  s.advance(now, "addRequest");
+  s.ensurePlanner();
+  EventResult result;
+  result.event = "new request: robot " + std::to_string(request.robot) + " from station " +
+                 s.sid(request.start) + " to " + s.sid(request.goal) + " at " + fmt(now) + " s";
+  result.time = now;
+  const Time release = std::max(now, request.release);
+  const auto existing = s.robots.find(request.robot);
+  timing::Itinerary tentative;
+  RobotChange change;
+  change.robot = request.robot;
+  change.what = RobotChange::What::Added;
+  change.strategy = Strategy::Initial;
+  if (existing != s.robots.end()) {
+    RobotRecord& r = existing->second;
+    const auto& visits = r.itinerary.visits;
+    if (r.status != RobotStatus::Planned || visits.empty() ||
+        visits.back().t_out != kInfiniteTime || visits.back().station != request.start) {
+      throw std::invalid_argument("[Coordinator::addRequest] robot " + std::to_string(request.robot) +
+                                  " is not parked at station " + s.sid(request.start));
+    }
+    if (r.itinerary.arrival > release) {
+      throw std::invalid_argument("[Coordinator::addRequest] robot " + std::to_string(request.robot) +
+                                  " is still underway at " + fmt(release) + " s");
+    }
+    change.arrival_before = r.itinerary.arrival;
+    change.why = "a new task from its parking place at station " + s.sid(request.start);
+    // It sets off again: the parked window becomes a pass, the itinerary goes on.
+    Request continued = request;
+    continued.release = release;
+    r.request = continued;
+    r.priority = continued.priority;
+    r.late_station = kNoStation;
+    Anchor anchor;
+    anchor.prefix.assign(visits.begin(), visits.end() - 1);
+    anchor.station = request.start;
+    anchor.t_in = visits.back().t_in;
+    anchor.earliest_departure = release;
+    anchor.release = release;
+    const auto classic = s.dijkstra->fastest(request.start, request.goal);
+    if (!classic) {
+      throw std::invalid_argument("[Coordinator::addRequest] no route from station " +
+                                  s.sid(request.start) + " to " + s.sid(request.goal));
+    }
+    tentative = s.unobstructed(r, anchor, classic.stations);
+    // The plan runs from its anchor; the earlier past stays in the prefix.
+    r.strategy = Strategy::Initial;
+    s.applyTentative(r, tentative, now, result, "set off on a new task");
+  } else {
+    const auto classic = s.dijkstra->fastest(request.start, request.goal);
+    if (!classic) {
+      throw std::invalid_argument("[Coordinator::addRequest] no route from station " +
+                                  s.sid(request.start) + " to " + s.sid(request.goal));
+    }
+    const auto permanent = s.table.permanentHold(request.start);
+    if (permanent && permanent->t_in <= release) {
+      throw std::invalid_argument("[Coordinator::addRequest] station " + s.sid(request.start) +
+                                  " is taken by robot " + std::to_string(permanent->robot));
+    }
+    RobotRecord r;
+    r.request = request;
+    r.request.release = release;
+    r.priority = request.priority;
+    r.intended_route = classic.stations;
+    auto& inserted = s.robots.emplace(request.robot, std::move(r)).first->second;
+    tentative = s.unobstructed(inserted, s.startAnchor(inserted), classic.stations);
+    change.why = "appears at station " + s.sid(request.start) + " at " + fmt(release) + " s";
+    change.arrival_before = kInfiniteTime;
+    result.changes.push_back(change);
+    s.applyTentative(inserted, tentative, now, result, "was just added");
+    for (RobotChange& c : result.changes) {
+      if (c.robot == request.robot) c.arrival_after = inserted.itinerary.arrival;
+    }
+    return result;
+  }
+  change.arrival_after = s.robots.at(request.robot).itinerary.arrival;
+  result.changes.insert(result.changes.begin(), change);
+  return result;
+}
+
+EventResult Coordinator::removeRobot(RobotId robot, Time now) {
+  State& s = *state_;
+  RobotRecord& x = s.record(robot, "removeRobot");
+  s.advance(now, "removeRobot");
+  EventResult result;
+  result.event = "robot " + std::to_string(robot) + " removed at " + fmt(now) + " s";
+  result.time = now;
+  RobotChange change;
+  change.robot = robot;
+  change.what = RobotChange::What::Removed;
+  change.why = "taken off the track; its reservations are released";
+  change.arrival_before = x.itinerary.arrival;
+  s.table.release(robot);
+  s.table.removeClosures(robot);
+  s.robots.erase(robot);
+  result.changes.push_back(change);
+  s.retryHeld(now, &result);
+  s.finish(result);
+  return result;
+}
+
+std::vector<timing::Itinerary> Coordinator::itineraries() const {
+  std::vector<timing::Itinerary> out;
+  for (const auto& [id, r] : state_->robots) {
+    out.insert(out.end(), r.pieces.begin(), r.pieces.end());
+    out.push_back(r.itinerary);
+  }
+  return out;
+}
+
+const timing::Itinerary& Coordinator::itinerary(RobotId robot) const {
+  return state_->record(robot, "itinerary").itinerary;
+}
+const std::vector<timing::Closure>& Coordinator::closures() const { return state_->table.closures(); }
+RobotStatus Coordinator::status(RobotId robot) const { return state_->record(robot, "status").status; }
+int Coordinator::priority(RobotId robot) const { return state_->record(robot, "priority").priority; }
+Strategy Coordinator::strategy(RobotId robot) const { return state_->record(robot, "strategy").strategy; }
+const Request& Coordinator::request(RobotId robot) const {
+  return state_->record(robot, "request").request;
+}
+std::vector<RobotId> Coordinator::robots() const {
+  std::vector<RobotId> ids;
+  for (const auto& [id, r] : state_->robots) ids.push_back(id);
+  return ids;
+}
+const reservation::ReservationTable& Coordinator::table() const { return state_->table; }
+common::Time Coordinator::now() const { return state_->now; }
+const track::TrackMap& Coordinator::map() const { return *state_->map; }
+const track::Kinematics& Coordinator::kinematics() const { return state_->kinematics; }
+
+}  // namespace rail_planner::coordination
