@@ -14,6 +14,9 @@ int& exitCode();
 /// `map info`, `route`, `render` (src/cli/map_commands.cpp)
 void registerMapCommands(CLI::App& app);
 
+/// `route` (src/cli/route_command.cpp)
+void registerRouteCommand(CLI::App& app);
+
 /// `tdoa-experiment`, `locate` (src/cli/uwb_commands.cpp)
 void registerUwbCommands(CLI::App& app);
 

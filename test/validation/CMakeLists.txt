@@ -13,7 +13,7 @@ if(TARGET rail_planner_cli)
       COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:rail_planner_cli>
         "-DARGS=validate|--config|${data}/cross.yaml|${data}/${plan}"
         -DEXPECT_EXIT=${expect_exit} ${ARGN}
-        -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
+        -P ${PROJECT_SOURCE_DIR}/test/cmake/run_cli.cmake)
   endfunction()
   rail_planner_validate_cli_test(clean clean_plan.json 0
     "-DEXPECT_STDOUT=clean_plan.json: conflict-free: 2 robots, 6 visits")
