@@ -25,7 +25,7 @@ $RP render --config "$CONFIG" --out "$OUT/map.svg"
 if $RP --help | grep -q '^ *route'; then
   echo
   echo "=== a classic Dijkstra route with its Table 1 windows ==="
-  $RP route --config "$CONFIG" --from 92 --to 331 --out "$OUT/route.json"
+  $RP route --config "$CONFIG" --from 339 --to 1127 --out "$OUT/route.json"
 fi
 
 if $RP --help | grep -q '^ *plan'; then
