@@ -1,0 +1,496 @@
+#include "rail_planner/planning/time_window_planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "planning/internal/search_graph.hpp"
+#include "rail_planner/routing/goal_distance_table.hpp"
+
+namespace rail_planner::planning {
+
+using common::Duration;
+using common::kInfiniteTime;
+using common::StationIndex;
+using common::Time;
+
+const char* toString(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::Success: return "success";
+    case PlanStatus::NoPath: return "no_path";
+    case PlanStatus::GoalBlocked: return "goal_blocked";
+    case PlanStatus::StartBlocked: return "start_blocked";
+    case PlanStatus::WindowInfeasible: return "window_infeasible";
+    case PlanStatus::Timeout: return "timeout";
+    case PlanStatus::Interrupted: return "interrupted";
+  }
+  return "no_path";
+}
+
+namespace {
+
+bool sameKinematics(const track::Kinematics& a, const track::Kinematics& b) {
+  return a.straight_speed_mps == b.straight_speed_mps && a.turn_speed_mps == b.turn_speed_mps &&
+         a.station_zone_m == b.station_zone_m && a.robot_length_m == b.robot_length_m &&
+         a.max_robots_per_segment == b.max_robots_per_segment &&
+         a.turn_angle_deg == b.turn_angle_deg;
+}
+
+constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+
+// Pass classes of a label: how the robot will pass the station it arrived at.
+constexpr std::uint8_t kStraight = 0;
+constexpr std::uint8_t kTurn = 1;
+constexpr std::uint8_t kGoal = 2;   // pulls in and parks: terminal
+constexpr std::uint8_t kStart = 3;  // stands at the start (no arrival arc)
+
+}  // namespace
+
+// ------------------------------------------------------------ Configuration --
+
+TimeWindowPlanner::Configuration::Configuration(const track::TrackMap& map,
+                                                const track::Kinematics& kinematics,
+                                                PlannerWeights weights)
+    : map_(&map), model_(kinematics), weights_(std::move(weights)) {
+  const double minimum = kinematics.minimumSegmentLength();
+  for (const track::Segment& segment : map.segments()) {
+    if (segment.length_m < minimum) {
+      std::ostringstream message;
+      message << "[TimeWindowPlanner::Configuration] segment " << map.station(segment.a).id << "-"
+              << map.station(segment.b).id << " is " << segment.length_m
+              << " m, shorter than L_a + L_n = " << minimum << " m (ERRATA 5)";
+      throw std::invalid_argument(message.str());
+    }
+  }
+  if (!weights_.occupancy.empty()) {
+    if (weights_.occupancy.size() != map.stationCount()) {
+      throw std::invalid_argument(
+          "[TimeWindowPlanner::Configuration] occupancy must have one entry per station");
+    }
+    for (const double f : weights_.occupancy) {
+      if (!std::isfinite(f) || f < 0.0) {
+        throw std::invalid_argument(
+            "[TimeWindowPlanner::Configuration] occupancy entries must be finite and >= 0");
+      }
+    }
+  }
+  if (!std::isfinite(weights_.distance_weight) || weights_.distance_weight < 0.0 ||
+      !std::isfinite(weights_.turn_weight) || weights_.turn_weight < 0.0) {
+    throw std::invalid_argument(
+        "[TimeWindowPlanner::Configuration] distance_weight and turn_weight must be finite and >= 0");
+  }
+  graph_ = std::make_shared<const internal::SearchGraph>(
+      internal::buildSearchGraph(map, model_, weights_.occupancy));
+}
+
+// ----------------------------------------------------------------- the search --
+
+struct TimeWindowPlanner::Impl {
+  struct Label {
+    Time t_in;
+    double cost2;     // distance_weight · weighted distance + turn_weight · turns
+    double weighted;  // eq. (8)
+    double distance;
+    std::uint32_t parent;
+    std::uint32_t next;  // next label of the same (arc, class) node
+    std::uint32_t gap;   // safe interval index at the station
+    std::uint32_t in_arc;
+    StationIndex station;
+    std::int32_t turns;
+    std::uint8_t cls;
+    bool closed;
+  };
+  struct HeapEntry {
+    double f1;
+    double f2;
+    Time g;
+    std::uint32_t label;
+  };
+  // Max-heap comparator giving the best entry first: lower f1, then lower f2,
+  // then later t_in (deeper first), then the older label.
+  static bool worse(const HeapEntry& a, const HeapEntry& b) {
+    if (a.f1 != b.f1) return a.f1 > b.f1;
+    if (a.f2 != b.f2) return a.f2 > b.f2;
+    if (a.g != b.g) return a.g < b.g;
+    return a.label > b.label;
+  }
+
+  Impl(Configuration configuration, std::size_t cache_capacity)
+      : config(std::move(configuration)),
+        graph(config.graph_),
+        cache(*config.map_, config.kinematics(), cache_capacity) {
+    const auto& model = config.windowModel();
+    pass[kStraight] = model.straightPass();
+    pass[kTurn] = model.turnPass();
+    pass[kGoal] = model.goalEntry();
+    pass[kStart] = model.startExit();
+    lag_straight = model.bodyLag(timing::PassKind::Straight);
+    lag_turn = model.bodyLag(timing::PassKind::Turn);
+    const double delta = std::min(0.0, pass[kTurn] - pass[kStraight]);
+    // h(p, class) = h_routing(p) + t_e + (pass(class) − t_s − δ): the routing
+    // table charges every move L/v_s + δ; a state knows its own pass.
+    bonus[kStraight] = pass[kStraight] - pass[kStraight] - delta;
+    bonus[kTurn] = pass[kTurn] - pass[kStraight] - delta;
+    bonus[kGoal] = 0.0;
+    bonus[kStart] = 0.0;
+    const std::size_t nodes = 2 * graph->arcCount();
+    head.assign(nodes, kNone);
+    stamp.assign(nodes, 0);
+  }
+
+  Configuration config;
+  std::shared_ptr<const internal::SearchGraph> graph;
+  routing::GoalDistanceCache cache;
+  double pass[4];
+  double bonus[4];
+  double lag_straight;
+  double lag_turn;
+
+  // Reused between calls: no allocation per expansion once warm.
+  std::vector<Label> labels;
+  std::vector<HeapEntry> heap;
+  std::vector<std::uint32_t> head;
+  std::vector<std::uint32_t> stamp;
+  std::uint32_t generation = 0;
+  std::vector<std::uint32_t> chain;
+
+  void beginQuery() {
+    labels.clear();
+    heap.clear();
+    if (++generation == 0) {  // wrapped: reset the stamps once every 2^32 queries
+      std::fill(stamp.begin(), stamp.end(), 0);
+      generation = 1;
+    }
+  }
+
+  void push(std::uint32_t label, double f1, double f2) {
+    heap.push_back(HeapEntry{f1, f2, labels[label].t_in, label});
+    std::push_heap(heap.begin(), heap.end(), worse);
+  }
+
+  Result plan(const PlanRequest& request, const reservation::ReservationTable& table,
+              const Options& options);
+  timing::Itinerary reconstruct(const PlanRequest& request, Time since, std::uint32_t terminal);
+};
+
+TimeWindowPlanner::Result TimeWindowPlanner::Impl::plan(const PlanRequest& request,
+                                                        const reservation::ReservationTable& table,
+                                                        const Options& options) {
+  const track::TrackMap& map = *config.map_;
+  if (request.start >= map.stationCount() || request.goal >= map.stationCount()) {
+    throw std::out_of_range("[TimeWindowPlanner::plan] start or goal index out of range");
+  }
+  if (!std::isfinite(request.release_time)) {
+    throw std::invalid_argument("[TimeWindowPlanner::plan] release_time must be finite");
+  }
+  const Time since = request.standing_since.value_or(request.release_time);
+  if (!std::isfinite(since) || since > request.release_time) {
+    throw std::invalid_argument(
+        "[TimeWindowPlanner::plan] standing_since must be finite and not after release_time");
+  }
+  if (std::isnan(request.deadline)) {
+    throw std::invalid_argument("[TimeWindowPlanner::plan] deadline is NaN");
+  }
+  if (&table.map() != &map || !sameKinematics(table.windowModel().kinematics(), config.kinematics())) {
+    throw std::invalid_argument(
+        "[TimeWindowPlanner::plan] the reservation table is for another map or other kinematics");
+  }
+
+  Result result;
+  const auto fail = [&result](PlanStatus status, std::string message) {
+    result.status = status;
+    result.message = std::move(message);
+    return result;
+  };
+
+  const auto h_table = cache.get(request.goal);
+  const routing::GoalDistanceTable& h = *h_table;
+  const StationIndex start = request.start;
+  const StationIndex goal = request.goal;
+  if (h[start] == kInfiniteTime) {
+    return fail(PlanStatus::NoPath, "the track joins no route from the start to the goal");
+  }
+  if (const auto hold = table.permanentHold(goal)) {
+    return fail(PlanStatus::GoalBlocked, "the goal is held for ever by robot " +
+                                             std::to_string(hold->robot));
+  }
+  const auto start_gap = table.gapContaining(start, since);
+  if (!start_gap) {
+    return fail(PlanStatus::StartBlocked, "the start is held by another robot at the start time");
+  }
+  const reservation::SafeInterval start_interval = table.gap(start, *start_gap);
+  if (start == goal && start_interval.end == kInfiniteTime) {
+    result.status = PlanStatus::Success;
+    timing::Itinerary& itinerary = result.itinerary;
+    itinerary.robot = request.robot;
+    itinerary.priority = request.priority;
+    itinerary.visits.push_back(timing::Visit{start, since, kInfiniteTime});
+    itinerary.departure = request.release_time;
+    itinerary.arrival = request.release_time;
+    return result;
+  }
+  const Time leave_min = request.release_time + pass[kStart];
+  if (start_interval.end < leave_min) {
+    return fail(PlanStatus::StartBlocked,
+                "another robot comes into the start before this one can leave it");
+  }
+
+  beginQuery();
+  const internal::SearchGraph& g = *graph;
+  const double distance_weight = config.weights().distance_weight;
+  const double turn_weight = config.weights().turn_weight;
+  const double v_s = config.kinematics().straight_speed_mps;
+  const double t_e = pass[kGoal];
+  const auto h2 = [&](StationIndex s) { return distance_weight * v_s * h[s]; };
+
+  labels.push_back(Label{since, 0.0, 0.0, 0.0, kNone, kNone,
+                         static_cast<std::uint32_t>(*start_gap), kNone, start, 0, kStart, false});
+  push(0, since + h[start] + t_e, h2(start));
+  std::uint32_t best_goal = kNone;
+  std::size_t pruned_by_deadline = 0;
+
+  using Clock = std::chrono::steady_clock;
+  const bool timed = std::isfinite(options.time_limit_s);
+  const auto clock_deadline =
+      timed ? Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                 std::chrono::duration<double>(std::max(0.0, options.time_limit_s)))
+            : Clock::time_point::max();
+
+  // Creates or improves the label of (node, gap) at station p; returns nothing.
+  const auto relax = [&](std::uint32_t node, std::uint32_t gap_index, StationIndex p,
+                         std::uint32_t in_arc, std::uint8_t cls, Time t_in, std::uint32_t parent,
+                         double weighted, double distance, std::int32_t turns) {
+    const double cost2 = distance_weight * weighted + turn_weight * turns;
+    const double f1 = t_in + h[p] + t_e + bonus[cls];
+    if (f1 > request.deadline) {
+      ++pruned_by_deadline;
+      return;
+    }
+    if (stamp[node] != generation) {
+      stamp[node] = generation;
+      head[node] = kNone;
+    }
+    for (std::uint32_t l = head[node]; l != kNone; l = labels[l].next) {
+      Label& label = labels[l];
+      if (label.gap != gap_index) continue;
+      if (label.closed) return;
+      if (t_in < label.t_in || (t_in == label.t_in && cost2 < label.cost2)) {
+        label.t_in = t_in;
+        label.cost2 = cost2;
+        label.weighted = weighted;
+        label.distance = distance;
+        label.turns = turns;
+        label.parent = parent;
+        push(l, f1, cost2 + h2(p));
+        ++result.generated;
+      }
+      return;
+    }
+    const auto index = static_cast<std::uint32_t>(labels.size());
+    labels.push_back(Label{t_in, cost2, weighted, distance, parent, head[node], gap_index, in_arc,
+                           p, turns, cls, false});
+    head[node] = index;
+    push(index, f1, cost2 + h2(p));
+    ++result.generated;
+  };
+
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), worse);
+    const HeapEntry entry = heap.back();
+    heap.pop_back();
+    Label& current = labels[entry.label];
+    if (current.closed || entry.g != current.t_in) continue;  // stale
+    if (current.cls == kGoal) {
+      result.status = PlanStatus::Success;
+      result.itinerary = reconstruct(request, since, entry.label);
+      return result;
+    }
+    current.closed = true;
+    ++result.expansions;
+    if ((result.expansions & 127) == 0) {
+      if (options.interrupt_flag != nullptr && options.interrupt_flag->load(std::memory_order_relaxed)) {
+        return fail(PlanStatus::Interrupted, "interrupted");
+      }
+      if (timed && Clock::now() > clock_deadline) {
+        return fail(PlanStatus::Timeout, "time limit reached");
+      }
+    }
+    if (options.max_expansions != 0 && result.expansions >= options.max_expansions) {
+      return fail(PlanStatus::Timeout, "expansion limit reached");
+    }
+
+    const std::uint32_t label_index = entry.label;
+    const StationIndex q = current.station;
+    const Time t_in_q = current.t_in;
+    const std::uint8_t cls_q = current.cls;
+    const std::uint32_t in_arc = current.in_arc;
+    const double weighted_q = current.weighted;
+    const double distance_q = current.distance;
+    const std::int32_t turns_q = current.turns;
+    const Time gap_end_q = table.gap(q, current.gap).end;
+    const std::uint32_t first = g.arc_begin[q];
+    const std::uint32_t last = g.arc_begin[q + 1];
+    const std::uint8_t* turn_row =
+        cls_q == kStart ? nullptr : g.turn_flag.data() + g.turn_offset[in_arc];
+
+    for (std::uint32_t b = first; b < last; ++b) {
+      double lag_q;
+      Time t_out_min;
+      bool turn_here = false;
+      if (cls_q == kStart) {
+        lag_q = lag_straight;
+        t_out_min = leave_min;
+      } else {
+        turn_here = turn_row[b - first] != 0;
+        if (turn_here != (cls_q == kTurn)) continue;
+        lag_q = turn_here ? lag_turn : lag_straight;
+        t_out_min = t_in_q + pass[cls_q];
+      }
+      if (t_out_min > gap_end_q) continue;
+      const StationIndex p = g.arc_target[b];
+      if (h[p] == kInfiniteTime) continue;
+      const double gap_time = g.arc_gap[b];
+      const common::SegmentIndex segment = g.arc_segment[b];
+      const Time tin_lo = t_out_min + gap_time;
+      const Time tin_hi = gap_end_q + gap_time;
+      const std::uint8_t classes = g.arc_classes[b] | (p == goal ? 4 : 0);
+      const double weighted_p = weighted_q + g.arc_weighted[b];
+      const double distance_p = distance_q + g.arc_length[b];
+      const std::int32_t turns_p = turns_q + (turn_here ? 1 : 0);
+      const std::size_t gap_count = table.gapCount(p);
+
+      for (std::uint8_t cls_p = 0; cls_p < 3; ++cls_p) {
+        if ((classes & (1u << cls_p)) == 0) continue;
+        const double lag_p = cls_p == kTurn ? lag_turn : lag_straight;
+        const double pass_min = pass[cls_p];
+        const Duration occupancy = lag_q + gap_time + lag_p;
+        std::size_t i = cls_p == kGoal ? gap_count - 1 : table.firstGapEndingAfter(p, tin_lo + pass_min);
+        for (; i < gap_count; ++i) {
+          const reservation::SafeInterval interval = table.gap(p, i);
+          if (interval.start > tin_hi || interval.start == kInfiniteTime) break;
+          const Time lo = std::max(tin_lo, interval.start);
+          const Time hi = std::min(tin_hi, interval.end - pass_min);
+          if (lo > hi) continue;
+          const auto enter = table.earliestSegmentEntry(segment, q, lo - gap_time - lag_q,
+                                                        hi - gap_time - lag_q, occupancy);
+          if (!enter) continue;
+          const Time t_in_p = *enter + lag_q + gap_time;
+          if (cls_p == kGoal) {
+            const double cost2 = distance_weight * weighted_p + turn_weight * turns_p;
+            const Time arrival = t_in_p + t_e;
+            if (arrival > request.deadline) {
+              ++pruned_by_deadline;
+              continue;
+            }
+            if (best_goal != kNone) {
+              const Label& best = labels[best_goal];
+              if (best.t_in < t_in_p || (best.t_in == t_in_p && best.cost2 <= cost2)) continue;
+            }
+            best_goal = static_cast<std::uint32_t>(labels.size());
+            labels.push_back(Label{t_in_p, cost2, weighted_p, distance_p, label_index, kNone,
+                                   static_cast<std::uint32_t>(i), b, p, turns_p, kGoal, false});
+            push(best_goal, arrival, cost2);
+            ++result.generated;
+          } else {
+            relax(2 * b + cls_p, static_cast<std::uint32_t>(i), p, b, cls_p, t_in_p, label_index,
+                  weighted_p, distance_p, turns_p);
+          }
+        }
+      }
+    }
+  }
+  if (pruned_by_deadline > 0) {
+    return fail(PlanStatus::WindowInfeasible, "no conflict-free arrival before the deadline");
+  }
+  return fail(PlanStatus::WindowInfeasible,
+              "routes exist, but the reservations leave no conflict-free time windows");
+}
+
+timing::Itinerary TimeWindowPlanner::Impl::reconstruct(const PlanRequest& request, Time since,
+                                                       std::uint32_t terminal) {
+  const internal::SearchGraph& g = *graph;
+  chain.clear();
+  for (std::uint32_t l = terminal; l != kNone; l = labels[l].parent) chain.push_back(l);
+  std::reverse(chain.begin(), chain.end());
+
+  timing::Itinerary itinerary;
+  itinerary.robot = request.robot;
+  itinerary.priority = request.priority;
+  itinerary.visits.reserve(chain.size());
+  Duration waiting = 0.0;
+  for (std::size_t i = 0; i < chain.size(); ++i) {
+    const Label& label = labels[chain[i]];
+    timing::Visit visit;
+    visit.station = label.station;
+    visit.t_in = i == 0 ? since : label.t_in;
+    if (i + 1 < chain.size()) {
+      const Label& next = labels[chain[i + 1]];
+      visit.t_out = next.t_in - g.arc_gap[next.in_arc];
+      waiting += std::max(0.0, visit.t_out - visit.t_in - pass[label.cls]);
+    } else {
+      visit.t_out = kInfiniteTime;
+    }
+    itinerary.visits.push_back(visit);
+  }
+  const Label& goal_label = labels[terminal];
+  itinerary.departure = itinerary.visits.front().t_out;
+  itinerary.arrival = goal_label.t_in + pass[kGoal];
+  itinerary.travel_time = itinerary.arrival - request.release_time;
+  itinerary.waiting = std::max(0.0, waiting - (request.release_time - since));
+  itinerary.distance_m = goal_label.distance;
+  itinerary.weighted_distance = goal_label.weighted;
+  itinerary.turns = goal_label.turns;
+  return itinerary;
+}
+
+// ------------------------------------------------------------------- facade --
+
+namespace {
+std::size_t defaultCacheCapacity(const track::TrackMap& map) {
+  const std::size_t bytes_per_table = std::max<std::size_t>(1, map.stationCount()) * sizeof(double);
+  const std::size_t budget = std::size_t{256} << 20;
+  return std::clamp<std::size_t>(budget / bytes_per_table, 8, 4096);
+}
+}  // namespace
+
+TimeWindowPlanner::TimeWindowPlanner(Configuration configuration, std::size_t goal_cache_capacity) {
+  const std::size_t capacity =
+      goal_cache_capacity == 0 ? defaultCacheCapacity(configuration.map()) : goal_cache_capacity;
+  impl_ = std::make_unique<Impl>(std::move(configuration), capacity);
+}
+
+TimeWindowPlanner::~TimeWindowPlanner() = default;
+TimeWindowPlanner::TimeWindowPlanner(TimeWindowPlanner&&) noexcept = default;
+TimeWindowPlanner& TimeWindowPlanner::operator=(TimeWindowPlanner&&) noexcept = default;
+
+const TimeWindowPlanner::Configuration& TimeWindowPlanner::configuration() const {
+  return impl_->config;
+}
+
+TimeWindowPlanner::Result TimeWindowPlanner::plan(const PlanRequest& request,
+                                                  const reservation::ReservationTable& reservations,
+                                                  const Options& options) {
+  return impl_->plan(request, reservations, options);
+}
+
+TimeWindowPlanner::Result TimeWindowPlanner::plan(const PlanRequest& request,
+                                                  const reservation::ReservationTable& reservations) {
+  return impl_->plan(request, reservations, Options{});
+}
+
+Duration TimeWindowPlanner::lowerBound(StationIndex station, StationIndex goal) {
+  if (station >= impl_->config.map().stationCount()) {
+    throw std::out_of_range("[TimeWindowPlanner::lowerBound] station index out of range");
+  }
+  const auto table = impl_->cache.get(goal);
+  const Duration h = (*table)[station];
+  return h == kInfiniteTime ? kInfiniteTime : h + impl_->pass[kGoal];
+}
+
+void TimeWindowPlanner::clearGoalCache() { impl_->cache.clear(); }
+
+}  // namespace rail_planner::planning

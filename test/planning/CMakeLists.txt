@@ -1,0 +1,2 @@
+rail_planner_add_test(planning_test SOURCES
+  time_window_planner_test.cpp)
