@@ -1,0 +1,2 @@
+rail_planner_add_test(localization_test SOURCES
+  rail_localizer_test.cpp)
