@@ -28,18 +28,28 @@ AnchorGeometryCheck checkAnchorGeometry(const Eigen::MatrixXd& anchors, const st
       }
     }
   }
-  // Spread of the anchors: eigenvalues of their scatter about the centroid.
-  Eigen::VectorXd centroid = Eigen::VectorXd::Zero(dimension);
-  for (int i : used) centroid += anchors.col(i).topRows(dimension);
+  // Spread of the anchors: eigenvalues of their scatter about the centroid
+  // (fixed-size: this runs on every solve).
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (int i : used) centroid.head(dimension) += anchors.col(i).topRows(dimension);
   centroid /= static_cast<double>(used.size());
-  Eigen::MatrixXd scatter = Eigen::MatrixXd::Zero(dimension, dimension);
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
   for (int i : used) {
-    const Eigen::VectorXd offset = anchors.col(i).topRows(dimension) - centroid;
+    Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+    offset.head(dimension) = anchors.col(i).topRows(dimension) - centroid.head(dimension);
     scatter += offset * offset.transpose();
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scatter, Eigen::EigenvaluesOnly);
-  const double largest = eigen.eigenvalues().maxCoeff();
-  const double smallest = eigen.eigenvalues().minCoeff();
+  double largest = 0.0;
+  double smallest = 0.0;
+  if (dimension == 2) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(scatter.topLeftCorner<2, 2>(), Eigen::EigenvaluesOnly);
+    largest = eigen.eigenvalues().maxCoeff();
+    smallest = eigen.eigenvalues().minCoeff();
+  } else {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(scatter, Eigen::EigenvaluesOnly);
+    largest = eigen.eigenvalues().maxCoeff();
+    smallest = eigen.eigenvalues().minCoeff();
+  }
   if (!(largest > 0.0) || smallest <= 1e-14 * largest) {
     return {SolverStatus::DegenerateGeometry,
             dimension == 2 ? "anchors are collinear" : "anchors are coplanar"};
