@@ -1,2 +1,3 @@
 rail_planner_add_test(planning_test SOURCES
-  time_window_planner_test.cpp)
+  time_window_planner_test.cpp
+  fleet_planner_test.cpp)

@@ -13,6 +13,7 @@
 
 #include "rail_planner/timing/closure.hpp"
 #include "rail_planner/timing/itinerary.hpp"
+#include "rail_planner/timing/route_timing.hpp"
 #include "rail_planner/track/kinematics.hpp"
 #include "rail_planner/track/track_map.hpp"
 #include "rail_planner/validation/validator.hpp"
@@ -104,6 +105,40 @@ inline void expectConflictFree(const track::TrackMap& map, const track::Kinemati
     if (++shown > 10) break;
     ADD_FAILURE() << violation.describe(map);
   }
+}
+
+/// The waits an itinerary chose, one per visit (goal: 0), for computeRouteTiming.
+inline std::vector<double> waitsOf(const track::TrackMap& map, const timing::WindowModel& model,
+                            const timing::Itinerary& itinerary) {
+  const auto route = itinerary.route();
+  std::vector<double> waits(route.size(), 0.0);
+  for (std::size_t i = 0; i + 1 < route.size(); ++i) {
+    const auto pass = timing::passKindAt(map, model.kinematics(), route, i);
+    waits[i] = std::max(0.0, itinerary.visits[i].t_out - itinerary.visits[i].t_in - model.passDuration(pass));
+  }
+  return waits;
+}
+
+/// The itinerary's visits are exactly the windows computeRouteTiming gives its route and waits.
+inline void expectMatchesRouteTiming(const track::TrackMap& map, const timing::WindowModel& model,
+                              const timing::Itinerary& itinerary) {
+  ASSERT_FALSE(itinerary.empty());
+  const auto route = itinerary.route();
+  const auto timing = timing::computeRouteTiming(map, model, route, itinerary.visits.front().t_in,
+                                                 waitsOf(map, model, itinerary));
+  ASSERT_EQ(timing.stations.size(), itinerary.visits.size());
+  for (std::size_t i = 0; i < route.size(); ++i) {
+    EXPECT_NEAR(timing.stations[i].t_in, itinerary.visits[i].t_in, 1e-9) << "visit " << i;
+    if (i + 1 < route.size()) {
+      EXPECT_NEAR(timing.stations[i].t_out, itinerary.visits[i].t_out, 1e-9) << "visit " << i;
+    } else {
+      EXPECT_EQ(itinerary.visits[i].t_out, common::kInfiniteTime);
+    }
+  }
+  EXPECT_NEAR(timing.arrival, itinerary.arrival, 1e-9);
+  EXPECT_NEAR(timing.distance_m, itinerary.distance_m, 1e-9);
+  EXPECT_EQ(timing.turns, itinerary.turns);
+  EXPECT_NEAR(itinerary.departure, itinerary.visits.front().t_out, 1e-12);
 }
 
 }  // namespace rail_planner::planning::test

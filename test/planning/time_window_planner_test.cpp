@@ -18,6 +18,7 @@ using common::StationIndex;
 using reservation::ReservationTable;
 using test::addStation;
 using test::expectConflictFree;
+using test::expectMatchesRouteTiming;
 using test::railKinematics;
 
 PlanRequest request(common::RobotId robot, StationIndex start, StationIndex goal, double release = 0.0) {
@@ -27,40 +28,6 @@ PlanRequest request(common::RobotId robot, StationIndex start, StationIndex goal
   r.goal = goal;
   r.release_time = release;
   return r;
-}
-
-/// The waits an itinerary chose, one per visit (goal: 0), for computeRouteTiming.
-std::vector<double> waitsOf(const track::TrackMap& map, const timing::WindowModel& model,
-                            const timing::Itinerary& itinerary) {
-  const auto route = itinerary.route();
-  std::vector<double> waits(route.size(), 0.0);
-  for (std::size_t i = 0; i + 1 < route.size(); ++i) {
-    const auto pass = timing::passKindAt(map, model.kinematics(), route, i);
-    waits[i] = std::max(0.0, itinerary.visits[i].t_out - itinerary.visits[i].t_in - model.passDuration(pass));
-  }
-  return waits;
-}
-
-/// The itinerary's visits are exactly the windows computeRouteTiming gives its route and waits.
-void expectMatchesRouteTiming(const track::TrackMap& map, const timing::WindowModel& model,
-                              const timing::Itinerary& itinerary) {
-  ASSERT_FALSE(itinerary.empty());
-  const auto route = itinerary.route();
-  const auto timing = timing::computeRouteTiming(map, model, route, itinerary.visits.front().t_in,
-                                                 waitsOf(map, model, itinerary));
-  ASSERT_EQ(timing.stations.size(), itinerary.visits.size());
-  for (std::size_t i = 0; i < route.size(); ++i) {
-    EXPECT_NEAR(timing.stations[i].t_in, itinerary.visits[i].t_in, 1e-9) << "visit " << i;
-    if (i + 1 < route.size()) {
-      EXPECT_NEAR(timing.stations[i].t_out, itinerary.visits[i].t_out, 1e-9) << "visit " << i;
-    } else {
-      EXPECT_EQ(itinerary.visits[i].t_out, kInfiniteTime);
-    }
-  }
-  EXPECT_NEAR(timing.arrival, itinerary.arrival, 1e-9);
-  EXPECT_NEAR(timing.distance_m, itinerary.distance_m, 1e-9);
-  EXPECT_EQ(timing.turns, itinerary.turns);
-  EXPECT_NEAR(itinerary.departure, itinerary.visits.front().t_out, 1e-12);
 }
 
 // ------------------------------------------------------------ free network --
