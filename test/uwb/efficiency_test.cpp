@@ -1,6 +1,8 @@
 // Statistical efficiency against the CRLB on the paper's square (anchors at
 // the corners of 200 m), 2,000 seeded trials per point.
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -41,6 +43,13 @@ Efficiency efficiency(Solver& solver, const Eigen::MatrixXd& anchors, const Eige
     ++successes;
   }
   out.ratio = successes > 0 ? std::sqrt(squared / successes / bound) : INFINITY;
+  std::printf("  sigma %.2f at (%s): RMSE / sqrt(trace CRLB) = %.4f, %d failures\n", sigma,
+              [&] {
+                std::string text;
+                for (Eigen::Index d = 0; d < x.size(); ++d) text += (d ? ", " : "") + std::to_string(x[d]).substr(0, 5);
+                return text;
+              }().c_str(),
+              out.ratio, out.failures);
   return out;
 }
 
