@@ -1107,7 +1107,7 @@ EventResult Coordinator::faultCleared(RobotId robot, Time now) {
     r.status = RobotStatus::Planned;
     r.stranded_by = -1;
     s.table.release(id);
-    const Time arrival_before = r.itinerary.arrival;
+    const Time arrival_before = kInfiniteTime;  // stopped: no arrival while faulted
     Anchor anchor;
     std::vector<StationIndex> route = r.intended_route;
     if (!r.stopped_on_segment) {
