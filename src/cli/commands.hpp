@@ -23,4 +23,7 @@ void registerUwbCommands(CLI::App& app);
 /// `validate --config FILE plan.json` (src/cli/validate_command.cpp)
 void registerValidateCommand(CLI::App& app);
 
+/// `plan --config FILE --scenario NAME [--out DIR]` (src/cli/plan_command.cpp)
+void registerPlanCommand(CLI::App& app);
+
 }  // namespace rail_planner::cli
