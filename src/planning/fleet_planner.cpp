@@ -80,18 +80,21 @@ class AttemptRunner {
         index_of_robot_(index_of_robot),
         options_(options),
         epoch_(epoch),
-        deadline_(deadline) {}
+        deadline_(deadline) {
+    for (std::size_t i = 0; i < requests.size(); ++i) start_owner_.emplace(requests[i].start, i);
+  }
 
   void run(Attempt& attempt, const std::vector<std::size_t>& order) {
     attempt_ = &attempt;
     state_.assign(requests_.size(), kUnplanned);
     attempt.plans.assign(requests_.size(), RobotPlan{});
-    for (const FleetRequest& request : requests_) {
-      attempt.table.holdStation(request.robot, request.start, epoch_);
+    if (options_.unplanned_starts == UnplannedStarts::Held) {
+      for (const FleetRequest& request : requests_) {
+        attempt.table.holdStation(request.robot, request.start, epoch_);
+      }
     }
     for (const std::size_t index : order) planOne(index);
-    if (!options_.retry_failed_last) return;
-    for (bool progress = true; progress && attempt.failures > 0;) {
+    for (bool progress = options_.retry_failed_last; progress && attempt.failures > 0;) {
       progress = false;
       const std::vector<std::size_t> round = attempt.order;
       for (const std::size_t index : round) {
@@ -100,9 +103,7 @@ class AttemptRunner {
             status == PlanStatus::Timeout || status == PlanStatus::Interrupted) {
           continue;
         }
-        state_[index] = kUnplanned;
-        --attempt.failures;
-        attempt.order.erase(std::find(attempt.order.begin(), attempt.order.end(), index));
+        unplan(index);
         planOne(index);
         progress = progress || attempt.plans[index].status == PlanStatus::Success;
       }
@@ -145,6 +146,66 @@ class AttemptRunner {
     return planner_.plan(plan_request, attempt_->table, plan_options);
   }
 
+  // Takes a planned (or failed) robot back to "not planned" (its
+  // reservations stay in the table until planOne() releases them).
+  void unplan(std::size_t index) {
+    RobotPlan& plan = attempt_->plans[index];
+    if (plan.status == PlanStatus::Success) {
+      attempt_->sum_of_arrivals -= plan.itinerary.arrival;
+    } else {
+      --attempt_->failures;
+    }
+    state_[index] = kUnplanned;
+    auto& order = attempt_->order;
+    order.erase(std::find(order.begin(), order.end(), index));
+  }
+
+  // Lazy mode: a robot now stands at `station` for ever; every planned robot
+  // whose route meets it is planned again.
+  void repairAround(common::StationIndex station, std::size_t standing) {
+    std::vector<std::size_t> victims;
+    for (const reservation::StationHold& hold : attempt_->table.stationHolds(station)) {
+      if (hold.kind != reservation::HoldKind::Visit) continue;
+      const auto found = index_of_robot_.find(hold.robot);
+      if (found == index_of_robot_.end() || found->second == standing) continue;
+      if (state_[found->second] != kDone) continue;
+      if (std::find(victims.begin(), victims.end(), found->second) == victims.end()) {
+        victims.push_back(found->second);
+      }
+    }
+    for (const std::size_t victim : victims) {
+      if (state_[victim] != kDone) continue;  // replanned meanwhile by a nested repair
+      unplan(victim);
+      planOne(victim);
+    }
+  }
+
+  // The robots not yet planned that stand on the route a robot would take if
+  // they were not there (its goal included), in route order.
+  std::vector<std::size_t> findBlockers(std::size_t index, std::size_t& expansions) {
+    reservation::ReservationTable& table = attempt_->table;
+    lifted_.clear();
+    for (std::size_t other = 0; other < requests_.size(); ++other) {
+      if (state_[other] == kUnplanned && table.release(requests_[other].robot)) lifted_.push_back(other);
+    }
+    TimeWindowPlanner::Result relaxed = planNow(requests_[index]);
+    expansions += relaxed.expansions;
+    for (const std::size_t other : lifted_) {
+      table.holdStation(requests_[other].robot, requests_[other].start, epoch_);
+    }
+    std::vector<std::size_t> blockers;
+    if (!relaxed) return blockers;
+    for (const timing::Visit& visit : relaxed.itinerary.visits) {
+      const auto owner = start_owner_.find(visit.station);
+      if (owner == start_owner_.end() || owner->second == index) continue;
+      if (state_[owner->second] != kUnplanned) continue;
+      if (std::find(blockers.begin(), blockers.end(), owner->second) == blockers.end()) {
+        blockers.push_back(owner->second);
+      }
+    }
+    return blockers;
+  }
+
   void planOne(std::size_t index) {
     if (state_[index] != kUnplanned) return;
     state_[index] = kInProgress;
@@ -153,17 +214,15 @@ class AttemptRunner {
     table.release(request.robot);
     TimeWindowPlanner::Result result = planNow(request);
     std::size_t expansions = result.expansions;
-    if (result.status == PlanStatus::GoalBlocked && options_.goal_holder_first) {
-      const auto hold = table.permanentHold(request.goal);
-      if (hold && hold->kind == reservation::HoldKind::Standing) {
-        const auto holder = index_of_robot_.find(hold->robot);
-        if (holder != index_of_robot_.end() && state_[holder->second] == kUnplanned) {
-          table.holdStation(request.robot, request.start, epoch_);
-          planOne(holder->second);
-          table.release(request.robot);
-          result = planNow(request);
-          expansions += result.expansions;
-        }
+    if (options_.blockers_first && options_.unplanned_starts == UnplannedStarts::Held &&
+        (result.status == PlanStatus::GoalBlocked || result.status == PlanStatus::WindowInfeasible)) {
+      const std::vector<std::size_t> blockers = findBlockers(index, expansions);
+      if (!blockers.empty()) {
+        table.holdStation(request.robot, request.start, epoch_);
+        for (const std::size_t blocker : blockers) planOne(blocker);
+        table.release(request.robot);
+        result = planNow(request);
+        expansions += result.expansions;
       }
     }
     RobotPlan& plan = attempt_->plans[index];
@@ -192,6 +251,7 @@ class AttemptRunner {
     }
     attempt_->order.push_back(index);
     state_[index] = kDone;
+    if (!result && options_.unplanned_starts == UnplannedStarts::Lazy) repairAround(request.start, index);
   }
 
   TimeWindowPlanner& planner_;
@@ -202,6 +262,8 @@ class AttemptRunner {
   Clock::time_point deadline_;
   Attempt* attempt_ = nullptr;
   std::vector<std::uint8_t> state_;
+  std::unordered_map<common::StationIndex, std::size_t> start_owner_;
+  std::vector<std::size_t> lifted_;
 };
 
 }  // namespace

@@ -8,8 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "planning/internal/goal_bounds.hpp"
 #include "planning/internal/search_graph.hpp"
-#include "rail_planner/routing/goal_distance_table.hpp"
 
 namespace rail_planner::planning {
 
@@ -111,18 +111,23 @@ struct TimeWindowPlanner::Impl {
     std::uint32_t label;
   };
   // Max-heap comparator giving the best entry first: lower f1, then lower f2,
-  // then later t_in (deeper first), then the older label.
-  static bool worse(const HeapEntry& a, const HeapEntry& b) {
-    if (a.f1 != b.f1) return a.f1 > b.f1;
-    if (a.f2 != b.f2) return a.f2 > b.f2;
-    if (a.g != b.g) return a.g < b.g;
-    return a.label > b.label;
-  }
+  // then later t_in (deeper first), then the older label. A functor, so the
+  // heap operations inline it.
+  struct Worse {
+    bool operator()(const HeapEntry& a, const HeapEntry& b) const {
+      if (a.f1 != b.f1) return a.f1 > b.f1;
+      if (a.f2 != b.f2) return a.f2 > b.f2;
+      if (a.g != b.g) return a.g < b.g;
+      return a.label > b.label;
+    }
+  };
 
   Impl(Configuration configuration, std::size_t cache_capacity)
       : config(std::move(configuration)),
         graph(config.graph_),
-        cache(*config.map_, config.kinematics(), cache_capacity) {
+        cache(*graph, config.kinematics().straight_speed_mps,
+              std::min(0.0, config.windowModel().turnPass() - config.windowModel().straightPass()),
+              cache_capacity) {
     const auto& model = config.windowModel();
     pass[kStraight] = model.straightPass();
     pass[kTurn] = model.turnPass();
@@ -137,18 +142,24 @@ struct TimeWindowPlanner::Impl {
     bonus[kTurn] = pass[kTurn] - pass[kStraight] - delta;
     bonus[kGoal] = 0.0;
     bonus[kStart] = 0.0;
-    const std::size_t nodes = 2 * graph->arcCount();
+    // Without any turning pass (MAPF mode, turn_angle_deg = 180) every state
+    // at a station behaves the same whichever arc it came by: key the labels
+    // by station then, which cuts the states by the station degree.
+    station_keyed = std::all_of(graph->arc_classes.begin(), graph->arc_classes.end(),
+                                [](std::uint8_t c) { return c == 1; });
+    const std::size_t nodes = station_keyed ? graph->stationCount() : 2 * graph->arcCount();
     head.assign(nodes, kNone);
     stamp.assign(nodes, 0);
   }
 
   Configuration config;
   std::shared_ptr<const internal::SearchGraph> graph;
-  routing::GoalDistanceCache cache;
+  internal::GoalBoundCache cache;
   double pass[4];
   double bonus[4];
   double lag_straight;
   double lag_turn;
+  bool station_keyed = false;
 
   // Reused between calls: no allocation per expansion once warm.
   std::vector<Label> labels;
@@ -169,7 +180,7 @@ struct TimeWindowPlanner::Impl {
 
   void push(std::uint32_t label, double f1, double f2) {
     heap.push_back(HeapEntry{f1, f2, labels[label].t_in, label});
-    std::push_heap(heap.begin(), heap.end(), worse);
+    std::push_heap(heap.begin(), heap.end(), Worse{});
   }
 
   Result plan(const PlanRequest& request, const reservation::ReservationTable& table,
@@ -207,8 +218,7 @@ TimeWindowPlanner::Result TimeWindowPlanner::Impl::plan(const PlanRequest& reque
     return result;
   };
 
-  const auto h_table = cache.get(request.goal);
-  const routing::GoalDistanceTable& h = *h_table;
+  const internal::GoalBoundCache::Bounds h = cache.get(request.goal);
   const StationIndex start = request.start;
   const StationIndex goal = request.goal;
   if (h[start] == kInfiniteTime) {
@@ -299,7 +309,7 @@ TimeWindowPlanner::Result TimeWindowPlanner::Impl::plan(const PlanRequest& reque
   };
 
   while (!heap.empty()) {
-    std::pop_heap(heap.begin(), heap.end(), worse);
+    std::pop_heap(heap.begin(), heap.end(), Worse{});
     const HeapEntry entry = heap.back();
     heap.pop_back();
     Label& current = labels[entry.label];
@@ -396,7 +406,8 @@ TimeWindowPlanner::Result TimeWindowPlanner::Impl::plan(const PlanRequest& reque
             push(best_goal, arrival, cost2);
             ++result.generated;
           } else {
-            relax(2 * b + cls_p, static_cast<std::uint32_t>(i), p, b, cls_p, t_in_p, label_index,
+            relax(station_keyed ? p : 2 * b + cls_p, static_cast<std::uint32_t>(i), p, b, cls_p,
+                  t_in_p, label_index,
                   weighted_p, distance_p, turns_p);
           }
         }
@@ -451,6 +462,7 @@ timing::Itinerary TimeWindowPlanner::Impl::reconstruct(const PlanRequest& reques
 
 namespace {
 std::size_t defaultCacheCapacity(const track::TrackMap& map) {
+  // At most 8 bytes a station (4 on uniform tracks).
   const std::size_t bytes_per_table = std::max<std::size_t>(1, map.stationCount()) * sizeof(double);
   const std::size_t budget = std::size_t{256} << 20;
   return std::clamp<std::size_t>(budget / bytes_per_table, 8, 4096);
@@ -486,8 +498,7 @@ Duration TimeWindowPlanner::lowerBound(StationIndex station, StationIndex goal) 
   if (station >= impl_->config.map().stationCount()) {
     throw std::out_of_range("[TimeWindowPlanner::lowerBound] station index out of range");
   }
-  const auto table = impl_->cache.get(goal);
-  const Duration h = (*table)[station];
+  const Duration h = impl_->cache.get(goal)[station];
   return h == kInfiniteTime ? kInfiniteTime : h + impl_->pass[kGoal];
 }
 

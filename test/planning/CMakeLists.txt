@@ -1,3 +1,4 @@
 rail_planner_add_test(planning_test SOURCES
   time_window_planner_test.cpp
-  fleet_planner_test.cpp)
+  fleet_planner_test.cpp
+  mapf_mode_test.cpp)

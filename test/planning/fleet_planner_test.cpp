@@ -199,7 +199,7 @@ TEST(FleetPlannerTest, AGoalHolderIsPlannedFirst) {
   expectConflictFree(map, kinematics, plan.itineraries());
 
   FleetOptions strict;
-  strict.goal_holder_first = false;
+  strict.blockers_first = false;
   strict.retry_failed_last = false;
   const FleetPlan blocked = planner.plan(requests, strict);
   EXPECT_EQ(blocked.robots[0].status, PlanStatus::GoalBlocked);
@@ -209,7 +209,7 @@ TEST(FleetPlannerTest, AGoalHolderIsPlannedFirst) {
 
   // Retried after everyone else, robot 1 finds its goal free.
   FleetOptions retry;
-  retry.goal_holder_first = false;
+  retry.blockers_first = false;
   const FleetPlan retried = planner.plan(requests, retry);
   ASSERT_TRUE(retried.complete());
   EXPECT_EQ(retried.robots[0].rank, 1u);

@@ -6,7 +6,10 @@
 #include <functional>
 #include <random>
 
+#include "planning/internal/goal_bounds.hpp"
+#include "planning/internal/search_graph.hpp"
 #include "planning_test_support.hpp"
+#include "rail_planner/routing/goal_distance_table.hpp"
 #include "rail_planner/routing/classic_dijkstra.hpp"
 #include "rail_planner/timing/route_timing.hpp"
 
@@ -54,6 +57,41 @@ TEST(TimeWindowPlannerTest, AloneItsTimeEqualsClassicDijkstraOnRandomTracks) {
       EXPECT_NEAR(result.itinerary.waiting, 0.0, 1e-9);
       EXPECT_DOUBLE_EQ(result.itinerary.visits.front().t_in, 3.0);
       expectMatchesRouteTiming(map, config.windowModel(), result.itinerary);
+    }
+  }
+}
+
+TEST(TimeWindowPlannerTest, ItsGoalBoundsAreTheRoutingGoalDistanceTables) {
+  // Uniform segments (breadth-first) and random ones (Dijkstra); v_g both
+  // below and above v_s (δ = 0 and δ < 0).
+  for (const double v_g : {0.5, 3.0}) {
+    auto kinematics = railKinematics();
+    kinematics.turn_speed_mps = v_g;
+    const timing::WindowModel model(kinematics);
+    const double delta = std::min(0.0, model.turnPass() - model.straightPass());
+    for (const bool uniform : {true, false}) {
+      track::TrackMap map;
+      if (uniform) {
+        for (int i = 0; i < 30; ++i) addStation(map, i + 1, 1.0 * (i % 6), 1.0 * (i / 6));
+        for (StationIndex i = 0; i < 30; ++i) {
+          if (i % 6 != 5) map.addSegment(i, i + 1);
+          if (i + 6 < 30 && i % 4 != 1) map.addSegment(i, i + 6);
+        }
+      } else {
+        map = test::randomTrack(8, 6, 7, 0.4);
+      }
+      const auto graph = internal::buildSearchGraph(map, model, {});
+      internal::GoalBoundCache cache(graph, kinematics.straight_speed_mps, delta, 4);
+      EXPECT_EQ(cache.uniform(), uniform);
+      routing::GoalDistanceBuilder reference(map, kinematics);
+      for (StationIndex goal = 0; goal < map.stationCount(); goal += 5) {
+        const auto table = reference.build(goal);
+        const auto bounds = cache.get(goal);
+        for (StationIndex s = 0; s < map.stationCount(); ++s) {
+          EXPECT_NEAR(bounds[s], table[s], 1e-9) << "goal " << goal << " station " << s;
+        }
+      }
+      EXPECT_LE(cache.size(), 4u);
     }
   }
 }

@@ -23,6 +23,20 @@ struct FleetRequest {
   common::Time deadline = common::kInfiniteTime; ///< latest acceptable arrival
 };
 
+/// How robots not yet planned count while others are planned.
+enum class UnplannedStarts {
+  /// They hold their starts open-ended until planned (issue 3 item 3): nobody
+  /// plans through a robot that stands there.
+  Held,
+  /// Classic prioritized MAPF: they are invisible until planned, and each one
+  /// must leave its start before an earlier robot comes through (or fails
+  /// trying). A robot that fails stands at its start for ever, and every
+  /// planned robot whose route crosses that start is planned again around it,
+  /// so the result stays conflict-free. Succeeds far more often on dense
+  /// grids; the priority order is kept less strictly.
+  Lazy
+};
+
 /// Limits and the failure policy of FleetPlanner::plan().
 struct FleetOptions {
   /// Wall clock for the whole call, restarts included; each robot's search
@@ -33,13 +47,14 @@ struct FleetOptions {
   /// Restarts after a plan with failures (see FleetPlanner); 0 keeps the
   /// strict priority order and reports the failures.
   std::size_t max_restarts = 0;
-  /// When a robot's goal is the start of a robot not yet planned (which holds
-  /// it for ever while it stands there), plan that robot first.
-  bool goal_holder_first = true;
+  /// When a robot finds no plan because robots not yet planned stand at its
+  /// goal or on every way to it, plan those robots first.
+  bool blockers_first = true;
   /// Plan the robots that failed in their turn once more after everyone else
   /// (they stand still meanwhile; robots that stood in their way have moved).
   bool retry_failed_last = true;
   std::uint64_t seed = 1;  ///< for the shuffles of repeated restarts
+  UnplannedStarts unplanned_starts = UnplannedStarts::Held;
 };
 
 /// One robot's part of a fleet plan.
@@ -89,13 +104,18 @@ struct FleetPlan {
  * Order: ascending priority, ties by robot id. Before anyone is planned every
  * robot holds its start open-ended from the plan's epoch (the earliest
  * release time, or 0 if later), so a higher-priority robot never plans
- * through a robot that still stands there. Robot by robot: release its hold,
- * plan it against everything reserved so far, reserve the itinerary.
+ * through a robot that still stands there (UnplannedStarts::Held, the
+ * default; see UnplannedStarts::Lazy for the MAPF variant). Robot by robot:
+ * release its hold, plan it against everything reserved so far, reserve the
+ * itinerary. Every robot's first visit starts at the epoch.
  *
  * Failure policy, in this order:
- *  1. Goal holder first (goal_holder_first): a robot whose goal is the start
- *     of a robot not yet planned would be GoalBlocked; that robot is planned
- *     first (recursively; a cycle of such robots fails with GoalBlocked).
+ *  1. Blockers first (blockers_first): when a robot finds no plan (goal
+ *     blocked, or no conflict-free windows), it is planned once more with
+ *     the standing holds of the robots not yet planned lifted; if that
+ *     succeeds, the standing robots on that route (its goal among them) are
+ *     planned first, recursively, and the robot tries again. A cycle (two
+ *     robots each standing on the other's only way) stays a failure.
  *  2. A robot that still fails (no route, goal blocked, no conflict-free
  *     windows, time up) stays standing at its start: its hold stays in the
  *     table for ever and its RobotPlan carries the status and the standing

@@ -81,8 +81,10 @@ struct SearchGraph;
  * opposite directions, capacity, FIFO and closures. The search ends parked at
  * the goal: the goal's last safe interval must be open-ended.
  *
- * A* with the routing::GoalDistanceTable lower bound (cached per goal, least
- * recently used evicted), sharpened by the known pass class of a state.
+ * A* with the lower bound of routing::GoalDistanceTable (same values; built
+ * here by breadth-first search when all segments have one length, cached per
+ * goal, least recently used evicted), sharpened by the known pass class of a
+ * state.
  * Earliest arrival is exact. The tie-break criteria (weighted distance, then
  * turns) order labels of equal arrival and decide between labels reaching a
  * state at the same time; a later arrival at a state is never kept for a

@@ -1,0 +1,108 @@
+#include "planning/internal/goal_bounds.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace rail_planner::planning::internal {
+
+using common::kInfiniteTime;
+using common::StationIndex;
+
+GoalBoundCache::GoalBoundCache(const SearchGraph& graph, double v_s, double delta,
+                               std::size_t capacity)
+    : graph_(&graph), capacity_(std::max<std::size_t>(1, capacity)) {
+  arc_bound_.reserve(graph.arcCount());
+  for (std::size_t a = 0; a < graph.arcCount(); ++a) {
+    arc_bound_.push_back(std::max(0.0, graph.arc_length[a] / v_s + delta));
+  }
+  if (!arc_bound_.empty()) {
+    uniform_bound_ = arc_bound_.front();
+    uniform_ = std::all_of(arc_bound_.begin(), arc_bound_.end(),
+                           [this](double b) { return b == uniform_bound_; });
+  }
+  queue_.reserve(graph.stationCount());
+}
+
+void GoalBoundCache::clear() {
+  entries_.clear();
+  index_.clear();
+}
+
+GoalBoundCache::Bounds GoalBoundCache::view(const Table& table) const {
+  Bounds bounds;
+  if (uniform_) {
+    bounds.hops_ = table.hops.data();
+    bounds.step_ = uniform_bound_;
+  } else {
+    bounds.times_ = table.times.data();
+  }
+  return bounds;
+}
+
+GoalBoundCache::Bounds GoalBoundCache::get(StationIndex goal) {
+  if (goal >= graph_->stationCount()) {
+    throw std::out_of_range("[GoalBoundCache::get] goal index out of range");
+  }
+  const auto found = index_.find(goal);
+  if (found != index_.end()) {
+    entries_.splice(entries_.begin(), entries_, found->second);
+    return view(entries_.front().second);
+  }
+  Table storage;
+  if (entries_.size() >= capacity_) {
+    storage = std::move(entries_.back().second);
+    index_.erase(entries_.back().first);
+    entries_.pop_back();
+  }
+  build(goal, storage);
+  entries_.emplace_front(goal, std::move(storage));
+  index_.emplace(goal, entries_.begin());
+  return view(entries_.front().second);
+}
+
+void GoalBoundCache::build(StationIndex goal, Table& table) {
+  const SearchGraph& g = *graph_;
+  if (uniform_) {
+    // Every arc weighs the same: breadth-first order is Dijkstra order. The
+    // track is undirected, so the arcs out of s are also the arcs into s.
+    std::vector<std::uint32_t>& hops = table.hops;
+    hops.assign(g.stationCount(), kUnreached);
+    hops[goal] = 0;
+    queue_.clear();
+    queue_.push_back(goal);
+    for (std::size_t head = 0; head < queue_.size(); ++head) {
+      const StationIndex s = queue_[head];
+      const std::uint32_t next = hops[s] + 1;
+      for (std::uint32_t a = g.arc_begin[s]; a < g.arc_begin[s + 1]; ++a) {
+        const StationIndex t = g.arc_target[a];
+        if (hops[t] != kUnreached) continue;
+        hops[t] = next;
+        queue_.push_back(t);
+      }
+    }
+    return;
+  }
+  std::vector<double>& bound = table.times;
+  bound.assign(g.stationCount(), kInfiniteTime);
+  bound[goal] = 0.0;
+  const auto later = [](const HeapEntry& a, const HeapEntry& b) { return a.key > b.key; };
+  heap_.clear();
+  heap_.push_back(HeapEntry{0.0, goal});
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), later);
+    const HeapEntry top = heap_.back();
+    heap_.pop_back();
+    if (top.key > bound[top.station]) continue;
+    for (std::uint32_t a = g.arc_begin[top.station]; a < g.arc_begin[top.station + 1]; ++a) {
+      const StationIndex t = g.arc_target[a];
+      const double candidate = top.key + arc_bound_[a];
+      if (candidate < bound[t]) {
+        bound[t] = candidate;
+        heap_.push_back(HeapEntry{candidate, t});
+        std::push_heap(heap_.begin(), heap_.end(), later);
+      }
+    }
+  }
+}
+
+}  // namespace rail_planner::planning::internal
