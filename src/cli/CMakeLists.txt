@@ -2,6 +2,8 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(rail_planner_cli
   ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/mapf_command.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/fleet_command.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/plan_command.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/uwb_commands.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/validate_command.cpp

@@ -26,4 +26,10 @@ void registerValidateCommand(CLI::App& app);
 /// `plan --config FILE --scenario NAME [--out DIR]` (src/cli/plan_command.cpp)
 void registerPlanCommand(CLI::App& app);
 
+/// `mapf --map M --scen S --agents K` (src/cli/mapf_command.cpp)
+void registerMapfCommands(CLI::App& app);
+
+/// `fleet --config FILE --requests FILE --out plan.json` (src/cli/fleet_command.cpp)
+void registerFleetCommands(CLI::App& app);
+
 }  // namespace rail_planner::cli

@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   CLI::App app{"rail_planner: conflict-free timed routes and UWB positioning for rail robots"};
   app.require_subcommand(1);
   rail_planner::cli::registerMapCommands(app);
+  rail_planner::cli::registerMapfCommands(app);
+  rail_planner::cli::registerFleetCommands(app);
   rail_planner::cli::registerPlanCommand(app);
   rail_planner::cli::registerRouteCommand(app);
   rail_planner::cli::registerUwbCommands(app);

@@ -244,9 +244,9 @@ class AttemptRunner {
       standing.robot = request.robot;
       standing.priority = request.priority;
       standing.visits = {timing::Visit{request.start, epoch_, kInfiniteTime}};
-      standing.departure = kInfiniteTime;
+      standing.departure = kInfiniteTime;  // never leaves, never arrives
       standing.arrival = kInfiniteTime;
-      standing.travel_time = kInfiniteTime;
+      standing.travel_time = 0.0;          // and travels nothing (metrics stay finite)
       ++attempt_->failures;
     }
     attempt_->order.push_back(index);

@@ -64,7 +64,8 @@ struct RobotPlan {
   PlanStatus status = PlanStatus::NoPath;
   /// On Success: the planned itinerary. Otherwise the robot stays where it
   /// stands: one open-ended visit at its start (so that validators and
-  /// simulators see it there), with status saying why it has no route.
+  /// simulators see it there; departure and arrival kInfiniteTime, travel
+  /// time, distance and waiting 0), with status saying why it has no route.
   timing::Itinerary itinerary;
   std::string message;
   std::size_t expansions = 0;

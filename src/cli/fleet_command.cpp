@@ -1,0 +1,113 @@
+// `rail_planner fleet --config FILE --requests FILE --out plan.json`:
+// prioritized time-window planning of a set of requests (format:
+// /work/notes/requests_format.md) on a workshop, written as plan.json (schema
+// in the README). Prints one line per robot and a summary; exit code 0 when
+// every robot has a route, 3 when some have none (1 on errors, 2 for files
+// that cannot be used).
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "cli/commands.hpp"
+#include "rail_planner/io/plan_json.hpp"
+#include "rail_planner/planning/fleet_planner.hpp"
+#include "rail_planner/planning/request_loader.hpp"
+#include "rail_planner/track/workshop_loader.hpp"
+
+namespace rail_planner::cli {
+namespace {
+
+struct FleetArguments {
+  std::string config;
+  std::string requests;
+  std::string out;
+  double time_limit_s = 10.0;
+  std::size_t restarts = 0;
+  bool lazy_starts = false;
+  bool quiet = false;
+};
+
+void runFleet(const FleetArguments& args) {
+  const track::WorkshopConfig config = track::loadWorkshopConfig(args.config);
+  const std::vector<planning::FleetRequest> requests =
+      planning::loadFleetRequests(args.requests, config);
+  planning::FleetPlanner planner(
+      planning::TimeWindowPlanner::Configuration(config.track, config.kinematics));
+  planning::FleetOptions options;
+  options.time_limit_s = args.time_limit_s;
+  options.max_restarts = args.restarts;
+  options.unplanned_starts =
+      args.lazy_starts ? planning::UnplannedStarts::Lazy : planning::UnplannedStarts::Held;
+  const planning::FleetPlan plan = planner.plan(requests, options);
+
+  io::PlanDocument document;
+  document.config = args.config;
+  document.kinematics = config.kinematics;
+  for (const planning::RobotPlan& robot : plan.robots) {
+    document.robots.push_back(io::PlannedRobot{robot.itinerary, planning::toString(robot.status)});
+  }
+  if (!args.out.empty()) {
+    std::ofstream out(args.out);
+    if (!out) throw std::runtime_error("cannot write " + args.out);
+    io::writePlanJson(out, document, config.track);
+    if (!out) throw std::runtime_error("failed writing " + args.out);
+  }
+  if (!args.quiet) {
+    for (const planning::RobotPlan& robot : plan.robots) {
+      const timing::Itinerary& it = robot.itinerary;
+      const auto& map = config.track;
+      char line[256];
+      if (robot.status == planning::PlanStatus::Success) {
+        std::snprintf(line, sizeof(line),
+                      "robot %lld (P%d): %lld -> %lld, arrives %.2f s, %.1f m, waits %.2f s, "
+                      "%d turns",
+                      static_cast<long long>(robot.robot), robot.priority,
+                      static_cast<long long>(map.station(it.start()).id),
+                      static_cast<long long>(map.station(it.goal()).id), it.arrival, it.distance_m,
+                      it.waiting, it.turns);
+      } else {
+        std::snprintf(line, sizeof(line), "robot %lld (P%d): %s at %lld (%s)",
+                      static_cast<long long>(robot.robot), robot.priority,
+                      planning::toString(robot.status),
+                      static_cast<long long>(map.station(it.start()).id), robot.message.c_str());
+      }
+      std::cout << line << '\n';
+    }
+  }
+  std::cout << plan.summary() << '\n';
+  exitCode() = plan.complete() ? 0 : 3;
+}
+
+}  // namespace
+
+void registerFleetCommands(CLI::App& app) {
+  auto args = std::make_shared<FleetArguments>();
+  CLI::App* command = app.add_subcommand(
+      "fleet",
+      "Plan a set of requests in priority order and write plan.json; exit 3 when some robot "
+      "has no route");
+  command->add_option("--config", args->config, "workshop YAML file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  command->add_option("--requests", args->requests, "requests YAML file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  command->add_option("--out", args->out, "plan.json to write");
+  command->add_option("--time-limit", args->time_limit_s, "wall clock limit in seconds")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  command->add_option("--restarts", args->restarts,
+                      "after failures, plan again with the failed robots first (gives up the "
+                      "strict priority order)")
+      ->capture_default_str();
+  command->add_flag("--lazy-starts", args->lazy_starts,
+                    "robots not yet planned do not block their starts (classic prioritized "
+                    "planning, repaired when one fails)");
+  command->add_flag("--quiet", args->quiet, "print the summary only");
+  command->callback([args]() { runFleet(*args); });
+}
+
+}  // namespace rail_planner::cli

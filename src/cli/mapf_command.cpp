@@ -1,0 +1,139 @@
+// `rail_planner mapf --map M.map --scen S.scen --agents K [--time-limit S]
+// [--out plan.json]`: MAPF compatibility mode (issue 3 item 5) on Moving AI
+// benchmark files. Prints one summary line; exit code 0 when every agent has
+// a path, 3 when some have none (errors: 1, or 2 for unreadable files).
+//
+// JSON time convention (integer MAPF timesteps): a path entry [x, y, t_in,
+// t_out] says the agent arrives at cell (x, y) at timestep t_in (0 for the
+// start) and is there through timestep t_out; it is at the next entry's cell
+// at t_out + 1. A wait is a longer [t_in, t_out]. The last entry's t_out is
+// null: the agent stays at its goal. soc = Σ over agents of the timestep it
+// reaches its goal for good (the last entry's t_in); makespan = the largest.
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.hpp"
+#include "rail_planner/planning/mapf_mode.hpp"
+#include "rail_planner/track/moving_ai_loader.hpp"
+
+namespace rail_planner::cli {
+namespace {
+
+struct MapfArguments {
+  std::string map;
+  std::string scen;
+  std::size_t agents = 0;
+  double time_limit_s = 60.0;
+  std::size_t restarts = 100;
+  bool hold_starts = false;
+  std::string out;
+};
+
+constexpr const char* kTimeConvention =
+    "path entries [x, y, t_in, t_out] in integer timesteps: the agent arrives at (x, y) at t_in "
+    "(0 for the start) and is there through t_out, at the next cell at t_out + 1; the last t_out "
+    "is null (it stays at its goal); soc = sum of the arrival timesteps at the goals";
+
+nlohmann::ordered_json toJson(const planning::MapfResult& result, const MapfArguments& args) {
+  using json = nlohmann::ordered_json;
+  json agents = json::array();
+  for (const planning::MapfAgentResult& agent : result.agents) {
+    json path = json::array();
+    for (const planning::MapfPathEntry& entry : agent.path) {
+      path.push_back({entry.cell.x, entry.cell.y, entry.t_in,
+                      entry.t_out ? json(*entry.t_out) : json(nullptr)});
+    }
+    agents.push_back({{"id", agent.id},
+                      {"start", {agent.start.x, agent.start.y}},
+                      {"goal", {agent.goal.x, agent.goal.y}},
+                      {"status", planning::toString(agent.status)},
+                      {"path", std::move(path)}});
+  }
+  return json{{"solved", result.solved},
+          {"soc", result.soc},
+          {"makespan", result.makespan},
+          {"runtime_s", result.runtime_s},
+          {"map", args.map},
+          {"scen", args.scen},
+          {"failures", result.failures},
+          {"sum_of_individual_shortest", result.sum_of_shortest},
+          {"soc_ratio", result.socRatio()},
+          {"attempts", result.attempts},
+          {"time_convention", kTimeConvention},
+          {"agents", std::move(agents)}};
+}
+
+void runMapf(const MapfArguments& args) {
+  const track::MovingAiMap map = track::loadMovingAiMap(args.map, 1.0);
+  const std::vector<track::ScenarioAgent> agents = track::loadMovingAiScenario(args.scen, args.agents);
+  track::checkScenarioAgainstMap(agents, map, args.scen);
+  if (agents.size() < args.agents) {
+    std::cerr << "warning: " << args.scen << " has only " << agents.size() << " agents\n";
+  }
+  planning::MapfOptions options;
+  options.time_limit_s = args.time_limit_s;
+  options.max_restarts = args.restarts;
+  options.unplanned_starts =
+      args.hold_starts ? planning::UnplannedStarts::Held : planning::UnplannedStarts::Lazy;
+  const planning::MapfResult result = planning::solveMapf(map, agents, options);
+
+  if (!args.out.empty()) {
+    std::ofstream out(args.out);
+    if (!out) throw std::runtime_error("cannot write " + args.out);
+    // One agent a line: readable, and small enough for 1,000 agents.
+    const nlohmann::ordered_json document = toJson(result, args);
+    out << "{\n";
+    for (auto it = document.begin(); it != document.end(); ++it) {
+      if (it.key() == "agents") continue;
+      out << "  " << nlohmann::json(it.key()).dump() << ": " << it.value().dump() << ",\n";
+    }
+    out << "  \"agents\": [";
+    const auto& list = document["agents"];
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      out << (i == 0 ? "\n    " : ",\n    ") << list[i].dump();
+    }
+    out << "\n  ]\n}\n";
+    if (!out) throw std::runtime_error("failed writing " + args.out);
+  }
+  std::ostringstream line;
+  line << "solved: " << (result.solved ? "yes" : "no") << ", agents: " << agents.size()
+       << " (" << result.failures << " failed), soc: " << result.soc
+       << ", makespan: " << result.makespan << ", soc/sum_shortest: " << std::fixed
+       << std::setprecision(3) << result.socRatio() << ", runtime: " << result.runtime_s
+       << " s, attempts: " << result.attempts;
+  std::cout << line.str() << '\n';
+  exitCode() = result.solved ? 0 : 3;
+}
+
+}  // namespace
+
+void registerMapfCommands(CLI::App& app) {
+  auto args = std::make_shared<MapfArguments>();
+  CLI::App* command = app.add_subcommand(
+      "mapf",
+      "MAPF compatibility mode on Moving AI files: prioritized time-window planning, unit cells; "
+      "exit 0 when solved, 3 when some agent has no path");
+  command->add_option("--map", args->map, "Moving AI .map file")->required()->check(CLI::ExistingFile);
+  command->add_option("--scen", args->scen, "Moving AI .scen file")->required()->check(CLI::ExistingFile);
+  command->add_option("--agents", args->agents, "the first K agents of the scenario")
+      ->required()
+      ->check(CLI::PositiveNumber);
+  command->add_option("--time-limit", args->time_limit_s, "wall clock limit in seconds")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  command->add_option("--restarts", args->restarts,
+                      "restarts with the failed agents first, within the time limit")
+      ->capture_default_str();
+  command->add_flag("--hold-starts", args->hold_starts,
+                    "agents not yet planned block their start cells (the rail fleet's rule)");
+  command->add_option("--out", args->out, "write the solution as JSON (see the time convention)");
+  command->callback([args]() { runMapf(*args); });
+}
+
+}  // namespace rail_planner::cli
