@@ -90,6 +90,8 @@ namespace {
 
 /// Arrivals closer than this are a tie (then the shorter distance decides).
 constexpr Duration kTieTolerance = 1e-6;
+/// Slack of "has its front left the zone yet" (position()).
+constexpr Duration kBoundarySlack = 1e-6;
 
 std::string fmt(Time t) {
   if (std::isinf(t)) return t > 0 ? "inf" : "-inf";
@@ -118,6 +120,7 @@ struct RobotRecord {
   common::SegmentIndex stop_segment = common::kNoSegment;
   Duration stop_remaining = 0.0;
   Time stop_time = 0.0;
+  Time stop_closure_from = 0.0;  // from when its segment is closed (robots ahead drive off first)
   RobotId stranded_by = -1;
 
   bool fixed() const {
@@ -235,7 +238,9 @@ struct Coordinator::State {
     const auto kinds = internal::passKinds(*map, model, route);
     std::size_t k = 0;
     for (; k + 1 < visits.size(); ++k) {
-      if (t <= visits[k].t_out - model.bodyLag(kinds[k])) break;
+      // Its front has not left the zone yet (1 us of slack: plans that follow
+      // each other closely put such instants exactly on the boundary).
+      if (t <= visits[k].t_out - model.bodyLag(kinds[k]) + kBoundarySlack) break;
     }
     p.index = k;
     p.at_goal = k + 1 == visits.size();
@@ -291,7 +296,8 @@ struct Coordinator::State {
   std::pair<Decision, timing::Itinerary> decide(const RobotRecord& r, const Anchor& anchor,
                                                 const std::vector<StationIndex>& route,
                                                 const timing::Itinerary& initial,
-                                                const Conflict& trigger, std::string why) {
+                                                const Conflict& trigger, std::string why,
+                                                bool may_replan = true) {
     ensurePlanner();
     Decision d;
     d.robot = r.request.robot;
@@ -312,6 +318,9 @@ struct Coordinator::State {
     }
 
     timing::Itinerary replanned;
+    if (!may_replan) {
+      d.replanning.reason = "its front is already on the next segment: it can only wait";
+    }
     planning::PlanRequest request;
     request.robot = r.request.robot;
     request.priority = r.request.priority;
@@ -322,8 +331,11 @@ struct Coordinator::State {
     planning::TimeWindowPlanner::Options limits;
     limits.time_limit_s = options.planner_time_limit_s;
     limits.max_expansions = options.planner_max_expansions;
-    const auto planned = planner->plan(request, table, limits);
-    if (planned) {
+    const auto planned = may_replan ? planner->plan(request, table, limits)
+                                    : planning::TimeWindowPlanner::Result{};
+    if (!may_replan) {
+      // (the reason is set above)
+    } else if (planned) {
       // Exact times for the whole route (the fixed past decides the pass at
       // the anchor, which the planner sees as a start).
       const auto timed = scheduleFixedRoute(*map, model, table, anchor, planned.itinerary.route(),
@@ -383,6 +395,7 @@ struct Coordinator::State {
   void processQueue(std::map<Rank, Work>& queue, Time t, std::vector<Decision>* decisions,
                     EventResult* result, std::map<RobotId, Strategy>* strategies, bool initial) {
     std::set<RobotId> held_now;
+    std::set<RobotId> braked;
     while (!queue.empty()) {
       const auto it = queue.begin();
       const RobotId id = it->first.second;
@@ -395,16 +408,32 @@ struct Coordinator::State {
         continue;
       }
       const Position p = initial ? Position{0, startAnchor(r), r.request.release, false} : position(r, t);
-      // A fixed part that meets closed track cannot be avoided: the robot stops too.
+      // Its fixed part meets something: on closed track (a fault) it stops
+      // there too; otherwise (e.g. the station it drives into is held longer by
+      // a late robot) it brakes and drives on as soon as it can.
       if (!initial && r.status != RobotStatus::Held) {
-        const auto fixed_part = committed(r, t);
-        const auto hits = detector.conflictsWith(fixed_part, table);
-        const auto closure = std::find_if(hits.begin(), hits.end(), [](const Conflict& c) {
-          return c.kind == ConflictKind::Closure;
-        });
-        if (closure != hits.end()) {
-          strand(r, t, closure->robots.size() > 1 ? closure->robots[1] : -1, queue, result);
-          continue;
+        const auto hits = detector.conflictsWith(committed(r, t), table);
+        if (!hits.empty()) {
+          RobotId fault_cause = -2;
+          for (const Conflict& c : hits) {
+            if (c.kind != ConflictKind::Closure) continue;
+            const RobotId cause = c.robots.size() > 1 ? c.robots[1] : -1;
+            const auto found = robots.find(cause);
+            if (cause < 0 || found == robots.end() || found->second.status == RobotStatus::Faulted ||
+                found->second.status == RobotStatus::Stranded) {
+              fault_cause = cause;
+              break;
+            }
+          }
+          if (fault_cause != -2) {
+            strand(r, t, fault_cause, queue, result);
+            continue;
+          }
+          if (braked.insert(id).second) {
+            brake(r, t, queue, result, held_now,
+                  "it brakes: " + describeConflict(id, hits.front()) + " on the way it is committed to");
+            continue;
+          }
         }
       }
       const auto conflicts = detector.conflictsWith(r.itinerary, table);
@@ -445,47 +474,268 @@ struct Coordinator::State {
       // robots that block it), and those are re-coordinated around it.
       if (decisions) decisions->push_back(decision);
       if (strategies) (*strategies)[id] = Strategy::Hold;
-      const bool first_hold = held_now.insert(id).second;
-      r.status = RobotStatus::Held;
-      r.strategy = Strategy::Hold;
-      if (r.intended_route.empty()) r.intended_route = r.itinerary.route();
-      r.itinerary = holdAt(r, p.anchor);
-      if (result) {
-        RobotChange change;
-        change.robot = id;
-        change.what = RobotChange::What::Held;
-        change.why = why + "; no feasible plan (delay waiting: " + decision.delay_waiting.reason +
-                     "; replanning: " + decision.replanning.reason + "), it stands at station " +
-                     sid(p.anchor.station);
-        change.strategy = Strategy::Hold;
-        change.arrival_before = arrival_before;
-        change.arrival_after = kInfiniteTime;
-        change.decision = decision;
-        upsertChange(*result, change);
+      holdRobot(r, p.anchor, t, initial, queue, why, decision, result, held_now, arrival_before);
+    }
+  }
+
+  /// The fallback of processQueue(): the robot stands at its anchor for good;
+  /// the robots whose plans meet it are queued to plan around it (once per
+  /// robot and call: what bounds the number of re-coordinations).
+  void holdRobot(RobotRecord& r, const Anchor& anchor, Time t, bool initial,
+                 std::map<Rank, Work>& queue, const std::string& why, const Decision& decision,
+                 EventResult* result, std::set<RobotId>& held_now, Time arrival_before) {
+    const RobotId id = r.request.robot;
+    const bool first_hold = held_now.insert(id).second;
+    r.status = RobotStatus::Held;
+    r.strategy = Strategy::Hold;
+    if (r.intended_route.empty()) r.intended_route = r.itinerary.route();
+    r.itinerary = holdAt(r, anchor);
+    // Standing where it is must not trap a robot that can no longer change
+    // (already driving in, faulted, held): then it clears the way to the
+    // nearest station where it can stand for good.
+    bool evaded = false;
+    for (const Conflict& c : detector.conflictsWith(r.itinerary, table)) {
+      bool unavoidable = c.kind == ConflictKind::Closure;
+      for (std::size_t i = 1; i < c.robots.size() && !unavoidable; ++i) {
+        const auto found = robots.find(c.robots[i]);
+        if (found == robots.end()) continue;
+        const RobotRecord& o = found->second;
+        unavoidable = o.fixed() || o.status == RobotStatus::Held ||
+                      (!initial && !detector.detect({r.itinerary, committed(o, t)}).empty());
       }
-      if (!first_hold) {
-        table.reserve(r.itinerary);
-        continue;
+      if (!unavoidable) continue;
+      if (auto away = evade(r, anchor)) {
+        r.itinerary = *away;
+        evaded = true;
       }
-      const auto blocked = detector.conflictsWith(r.itinerary, table);
+      break;
+    }
+    if (result) {
+      RobotChange change;
+      change.robot = id;
+      change.what = RobotChange::What::Held;
+      change.why = why + "; no feasible plan (delay waiting: " + decision.delay_waiting.reason +
+                   "; replanning: " + decision.replanning.reason + "), it " +
+                   (evaded ? "clears the way to station " + sid(r.itinerary.goal()) + " and waits there"
+                           : "stands at station " + sid(anchor.station));
+      change.strategy = Strategy::Hold;
+      change.arrival_before = arrival_before;
+      change.arrival_after = kInfiniteTime;
+      change.decision = decision;
+      upsertChange(*result, change);
+    }
+    if (!first_hold) {
       table.reserve(r.itinerary);
-      for (const Conflict& c : blocked) {
-        for (std::size_t i = 1; i < c.robots.size(); ++i) {
-          const RobotId other = c.robots[i];
-          const auto found = robots.find(other);
-          if (found == robots.end() || found->second.fixed() || other == id) continue;
-          if (found->second.status == RobotStatus::Held) continue;
-          if (queue.count(rank(found->second))) continue;
-          table.release(other);
-          table.reserve(initial ? startWindow(found->second) : committed(found->second, t));
-          Work w;
-          w.why = "robot " + std::to_string(id) + " has no feasible plan and stands at station " +
-                  sid(p.anchor.station) + " on its route";
-          w.trigger = c;
-          w.has_trigger = true;
-          queue.emplace(rank(found->second), w);
-        }
+      return;
+    }
+    const auto blocked = detector.conflictsWith(r.itinerary, table);
+    table.reserve(r.itinerary);
+    for (const Conflict& c : blocked) {
+      for (std::size_t i = 1; i < c.robots.size(); ++i) {
+        const RobotId other = c.robots[i];
+        const auto found = robots.find(other);
+        if (found == robots.end() || found->second.fixed() || other == id) continue;
+        if (found->second.status == RobotStatus::Held) continue;
+        if (queue.count(rank(found->second))) continue;
+        table.release(other);
+        table.reserve(initial ? startWindow(found->second) : committed(found->second, t));
+        Work w;
+        w.why = "robot " + std::to_string(id) + " has no feasible plan and stands at station " +
+                sid(anchor.station) + " on its route";
+        w.trigger = c;
+        w.has_trigger = true;
+        queue.emplace(rank(found->second), w);
       }
+    }
+  }
+
+  /// The nearest stations (by hops) where the robot can go from its anchor and
+  /// stand for good, without conflict: the way out for a robot that has no
+  /// plan to its goal but may not stay where it is.
+  std::optional<timing::Itinerary> evade(const RobotRecord& r, const Anchor& anchor) {
+    ensurePlanner();
+    constexpr std::size_t kCandidates = 24;
+    std::vector<StationIndex> order{anchor.station};
+    std::vector<char> seen(map->stationCount(), 0);
+    seen[anchor.station] = 1;
+    for (std::size_t head = 0; head < order.size() && order.size() < kCandidates + 1; ++head) {
+      for (const auto& next : map->neighbours(order[head])) {
+        if (seen[next.station]) continue;
+        seen[next.station] = 1;
+        order.push_back(next.station);
+      }
+    }
+    for (std::size_t i = 1; i < order.size(); ++i) {
+      planning::PlanRequest request;
+      request.robot = r.request.robot;
+      request.priority = r.request.priority;
+      request.start = anchor.station;
+      request.goal = order[i];
+      request.standing_since = anchor.t_in;
+      request.release_time = std::max(anchor.t_in, anchor.earliest_departure - model.startExit());
+      planning::TimeWindowPlanner::Options limits;
+      limits.time_limit_s = options.planner_time_limit_s;
+      limits.max_expansions = options.planner_max_expansions;
+      const auto planned = planner->plan(request, table, limits);
+      if (!planned) continue;
+      const auto timed = scheduleFixedRoute(*map, model, table, anchor, planned.itinerary.route(),
+                                            r.request.robot, r.request.priority, occupancy.get());
+      if (timed) return timed.itinerary;
+    }
+    return std::nullopt;
+  }
+
+  /// The earliest time >= `earliest` at which a robot may come into `station`
+  /// and stay at least a start pass (for good when `park`: it is its goal);
+  /// nullopt when the station is held for good.
+  std::optional<Time> firstFreeArrival(StationIndex station, Time earliest, bool park) const {
+    for (std::size_t g = table.firstGapEndingAfter(station, earliest + model.startExit());
+         g < table.gapCount(station); ++g) {
+      const auto gap = table.gap(station, g);
+      if (gap.start > gap.end || gap.start == kInfiniteTime) continue;
+      if (park && gap.end != kInfiniteTime) continue;
+      const Time candidate = std::max(earliest, gap.start);
+      if (candidate + model.startExit() <= gap.end) return candidate;
+    }
+    return std::nullopt;
+  }
+
+  /// From when a segment may be closed behind a robot that stops on it at `t`:
+  /// robots ahead of it in its direction (they entered first) drive off first.
+  Time closureStart(common::SegmentIndex segment, StationIndex from, Time my_enter, Time t,
+                    RobotId robot) const {
+    Time start = t;
+    for (const auto& passage : table.passages(segment, from)) {
+      if (passage.robot == robot || passage.enter >= my_enter) continue;
+      if (passage.exit >= t) start = std::max(start, passage.exit + reservation::ReservationTable::kClearance);
+    }
+    return start;
+  }
+
+  /// A robot stopped on open track whose way ahead is held for good stays
+  /// there (Stranded, the segment closed behind and before it) until a later
+  /// event frees the way.
+  void stuckOnSegment(RobotRecord& r, const timing::Itinerary& piece, common::SegmentIndex segment,
+                      StationIndex next, Time stop_time, Time closed_from, Duration remaining,
+                      EventResult* result, const std::string& why) {
+    const RobotId id = r.request.robot;
+    const Time arrival_before = r.itinerary.arrival;
+    timing::Closure closure;
+    closure.resource = timing::Closure::Resource::Segment;
+    closure.index = segment;
+    closure.from = closed_from;
+    closure.cause = id;
+    table.removeClosures(id);
+    table.addClosure(closure);
+    r.itinerary = piece;
+    r.status = RobotStatus::Stranded;
+    r.strategy = Strategy::Forced;
+    r.stranded_by = -1;
+    r.stopped_on_segment = true;
+    r.stop_next = next;
+    r.stop_segment = segment;
+    r.stop_remaining = remaining;
+    r.stop_time = stop_time;
+    r.stop_closure_from = closed_from;
+    table.reserve(r.itinerary);
+    if (result) {
+      RobotChange change;
+      change.robot = id;
+      change.what = RobotChange::What::Stranded;
+      change.why = why + "; station " + sid(next) + " ahead is held for good, it stays on the segment";
+      change.strategy = Strategy::Forced;
+      change.arrival_before = arrival_before;
+      change.arrival_after = kInfiniteTime;
+      upsertChange(*result, change);
+    }
+  }
+
+  /// A robot whose fixed part meets another robot's (a late robot holding the
+  /// station it drives into, a new robot appearing there) stops where it is:
+  /// with its rear still in a zone it waits there on the same route; on open
+  /// track it stops (the segment is closed behind it until it is through) and
+  /// drives into the next station once that is free, then plans from there.
+  void brake(RobotRecord& r, Time t, std::map<Rank, Work>& queue, EventResult* result,
+             std::set<RobotId>& held_now, const std::string& why) {
+    const RobotId id = r.request.robot;
+    const Time arrival_before = r.itinerary.arrival;
+    const auto& visits = r.itinerary.visits;
+    const auto full = r.itinerary.route();
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < visits.size(); ++i) {
+      if (visits[i].t_in <= t) k = i;
+    }
+    const bool in_zone = t <= visits[k].t_out || k + 1 == visits.size();
+    Anchor anchor;
+    anchor.release = r.request.release;
+    std::vector<StationIndex> route;
+    bool may_replan = true;
+    if (in_zone) {
+      anchor.prefix.assign(visits.begin(), visits.begin() + static_cast<std::ptrdiff_t>(k));
+      anchor.station = visits[k].station;
+      anchor.t_in = visits[k].t_in;
+      anchor.earliest_departure = std::max(t, r.request.release);
+      route.assign(full.begin() + static_cast<std::ptrdiff_t>(k), full.end());
+      may_replan = false;
+    } else {
+      const StationIndex next = visits[k + 1].station;
+      const auto segment = *map->findSegment(visits[k].station, next);
+      timing::Itinerary piece = r.itinerary;
+      piece.visits.resize(k + 1);
+      fill(piece, r.request.release);
+      const auto kinds = internal::passKinds(*map, model, full);
+      const Time my_enter = visits[k].t_out - model.bodyLag(kinds[k]);
+      const Time closed_from = closureStart(segment, visits[k].station, my_enter, t, id);
+      const auto free_at = firstFreeArrival(next, visits[k + 1].t_in, next == r.request.goal);
+      if (!free_at) {
+        stuckOnSegment(r, piece, segment, next, t, closed_from, visits[k + 1].t_in - t, result, why);
+        return;
+      }
+      const Time arrive = *free_at;
+      timing::Closure closure;
+      closure.resource = timing::Closure::Resource::Segment;
+      closure.index = segment;
+      closure.from = closed_from;
+      closure.until = arrive + model.bodyLag(timing::PassKind::Straight);
+      closure.cause = id;
+      table.addClosure(closure);
+      for (const RobotId other : robotsMeeting(closure)) {
+        const auto found = robots.find(other);
+        if (found == robots.end() || found->second.fixed() || queue.count(rank(found->second))) continue;
+        table.release(other);
+        table.reserve(committed(found->second, t));
+        Work w;
+        w.why = "robot " + std::to_string(id) + " has stopped on segment " + sid(visits[k].station) +
+                "-" + sid(next);
+        queue.emplace(rank(found->second), w);
+      }
+      r.pieces.push_back(piece);
+      anchor.station = next;
+      anchor.t_in = arrive;
+      anchor.earliest_departure = arrive;
+      route.assign(full.begin() + static_cast<std::ptrdiff_t>(k + 1), full.end());
+      r.intended_route = route;
+    }
+    auto [decision, chosen] = decide(r, anchor, route, r.itinerary, Conflict{}, why, may_replan);
+    if (decision.chosen == Strategy::Hold) {
+      holdRobot(r, anchor, t, false, queue, why, decision, result, held_now, arrival_before);
+      return;
+    }
+    r.itinerary = chosen;
+    r.status = RobotStatus::Planned;
+    r.strategy = decision.chosen;
+    r.intended_route = chosen.route();
+    table.reserve(r.itinerary);
+    if (result) {
+      RobotChange change;
+      change.robot = id;
+      change.what = RobotChange::What::Replanned;
+      change.why = why;
+      change.strategy = decision.chosen;
+      change.arrival_before = arrival_before;
+      change.arrival_after = r.itinerary.arrival;
+      change.decision = decision;
+      upsertChange(*result, change);
     }
   }
 
@@ -555,13 +805,14 @@ struct Coordinator::State {
       c.cause = r.request.robot;
       stop.closures.push_back(c);
     };
-    const auto closeSegment = [&](common::SegmentIndex g) {
+    const auto closeSegment = [&](const internal::PassageSpan& passage) {
       timing::Closure c;
       c.resource = timing::Closure::Resource::Segment;
-      c.index = g;
-      c.from = t;
+      c.index = passage.segment;
+      c.from = closureStart(passage.segment, passage.from, passage.enter, t, r.request.robot);
       c.cause = r.request.robot;
       stop.closures.push_back(c);
+      return c.from;
     };
     stop.itinerary = r.itinerary;
     stop.itinerary.visits.resize(k + 1);
@@ -571,7 +822,7 @@ struct Coordinator::State {
       closeStation(visits[k].station);
       // Its body may still reach onto the segment it came by or leaves by.
       for (const auto& passage : spans.passages) {
-        if (passage.enter <= t && t <= passage.exit) closeSegment(passage.segment);
+        if (passage.enter <= t && t <= passage.exit) closeSegment(passage);
       }
       r.stopped_on_segment = false;
       if (full_route.size() > k) {
@@ -579,7 +830,7 @@ struct Coordinator::State {
       }
     } else {
       const auto& passage = spans.passages[k];
-      closeSegment(passage.segment);
+      r.stop_closure_from = closeSegment(passage);
       r.stopped_on_segment = true;
       r.stop_next = visits[k + 1].station;
       r.stop_segment = passage.segment;
@@ -955,7 +1206,8 @@ EventResult Coordinator::robotLate(RobotId robot, StationIndex where, Duration d
   const auto& visits = x.itinerary.visits;
   std::size_t w = visits.size();
   for (std::size_t i = 0; i + 1 < visits.size(); ++i) {
-    if (visits[i].station == where && (!now || visits[i].t_out >= *now)) {
+    // The first visit of `where` still ahead (a route may pass a station twice).
+    if (visits[i].station == where && (now ? visits[i].t_out >= *now : visits[i].t_in >= s.now)) {
       w = i;
       break;
     }
@@ -1123,22 +1375,19 @@ EventResult Coordinator::faultCleared(RobotId robot, Time now) {
     } else {
       // It drives on into the station it was heading for, once that is free;
       // until its rear is in that zone the segment stays closed for others.
-      const Time earliest = now + r.stop_remaining;
-      Time arrive = earliest;
-      for (std::size_t g = s.table.firstGapEndingAfter(r.stop_next, earliest + s.model.startExit());
-           g < s.table.gapCount(r.stop_next); ++g) {
-        const auto gap = s.table.gap(r.stop_next, g);
-        if (gap.start > gap.end) continue;
-        const Time candidate = std::max(earliest, gap.start);
-        if (candidate + s.model.startExit() <= gap.end) {
-          arrive = candidate;
-          break;
-        }
+      const auto free_at =
+          s.firstFreeArrival(r.stop_next, now + r.stop_remaining, r.stop_next == r.request.goal);
+      if (!free_at) {
+        const timing::Itinerary piece = r.itinerary;
+        s.stuckOnSegment(r, piece, r.stop_segment, r.stop_next, r.stop_time, r.stop_closure_from,
+                         r.stop_remaining, &result, "its fault was cleared");
+        continue;
       }
+      const Time arrive = *free_at;
       timing::Closure rest;
       rest.resource = timing::Closure::Resource::Segment;
       rest.index = r.stop_segment;
-      rest.from = r.stop_time;
+      rest.from = r.stop_closure_from;
       rest.until = arrive + s.model.bodyLag(timing::PassKind::Straight);
       rest.cause = id;
       s.table.addClosure(rest);

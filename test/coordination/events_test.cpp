@@ -1,0 +1,292 @@
+// Randomized fleets and event sequences: conflict-free after every event (by
+// the independent validator), and robots an event does not touch keep their
+// itineraries bit for bit.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <random>
+#include <set>
+
+#include "coordination/fixtures.hpp"
+#include "rail_planner/coordination/coordinator.hpp"
+#include "rail_planner/validation/validator.hpp"
+
+namespace rail_planner::coordination {
+namespace {
+
+using common::kInfiniteTime;
+using common::RobotId;
+using common::StationIndex;
+using test::demoKinematics;
+
+/// A w × h grid of 5 m cells with about `blocked` of the cells removed, connected.
+track::TrackMap randomGrid(std::mt19937& rng, int w, int h, double blocked) {
+  std::bernoulli_distribution block(blocked);
+  for (;;) {
+    track::TrackMap map;
+    std::vector<int> index(static_cast<std::size_t>(w * h), -1);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        if (block(rng)) continue;
+        index[static_cast<std::size_t>(y * w + x)] = static_cast<int>(
+            map.addStation({y * w + x + 1, track::StationKind::Junction, {x * 5.0, y * 5.0}, ""}));
+      }
+    }
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const int s = index[static_cast<std::size_t>(y * w + x)];
+        if (s < 0) continue;
+        if (x + 1 < w && index[static_cast<std::size_t>(y * w + x + 1)] >= 0) {
+          map.addSegment(static_cast<StationIndex>(s), static_cast<StationIndex>(index[static_cast<std::size_t>(y * w + x + 1)]));
+        }
+        if (y + 1 < h && index[static_cast<std::size_t>((y + 1) * w + x)] >= 0) {
+          map.addSegment(static_cast<StationIndex>(s), static_cast<StationIndex>(index[static_cast<std::size_t>((y + 1) * w + x)]));
+        }
+      }
+    }
+    if (map.stationCount() > static_cast<std::size_t>(w * h / 2) && map.componentCount() == 1) return map;
+  }
+}
+
+void expectValid(const Coordinator& c, const std::string& where) {
+  const auto plans = c.itineraries();
+  const auto report = validation::validate(c.map(), c.kinematics(), plans, c.closures());
+  ASSERT_TRUE(report.ok()) << where << ": " << report.summary() << "\n"
+                           << report.violations[0].describe(c.map()) << " (" << report.violations[0].detail << ")";
+  ASSERT_TRUE(ConflictDetector(c.map(), c.kinematics()).detect(plans, c.closures()).empty()) << where;
+}
+
+std::map<RobotId, timing::Itinerary> snapshot(const Coordinator& c) {
+  std::map<RobotId, timing::Itinerary> out;
+  for (const RobotId id : c.robots()) out[id] = c.itinerary(id);
+  return out;
+}
+
+void expectUntouched(const Coordinator& c, const std::map<RobotId, timing::Itinerary>& before,
+                     const EventResult& result, const std::string& where) {
+  std::set<RobotId> changed;
+  for (const auto& change : result.changes) changed.insert(change.robot);
+  for (const auto& [id, it] : before) {
+    if (changed.count(id)) continue;
+    const auto robots = c.robots();
+    ASSERT_TRUE(std::find(robots.begin(), robots.end(), id) != robots.end()) << where;
+    const auto& now = c.itinerary(id);
+    ASSERT_EQ(now.visits.size(), it.visits.size()) << where << ": robot " << id << " changed unreported";
+    for (std::size_t i = 0; i < it.visits.size(); ++i) {
+      ASSERT_EQ(now.visits[i].station, it.visits[i].station) << where << ": robot " << id;
+      ASSERT_EQ(now.visits[i].t_in, it.visits[i].t_in) << where << ": robot " << id;
+      ASSERT_EQ(now.visits[i].t_out, it.visits[i].t_out) << where << ": robot " << id;
+    }
+  }
+}
+
+std::vector<Request> randomRequests(std::mt19937& rng, const track::TrackMap& map, int robots) {
+  std::vector<StationIndex> cells(map.stationCount());
+  for (StationIndex s = 0; s < cells.size(); ++s) cells[s] = s;
+  std::shuffle(cells.begin(), cells.end(), rng);
+  std::vector<int> priorities(static_cast<std::size_t>(robots));
+  for (int i = 0; i < robots; ++i) priorities[static_cast<std::size_t>(i)] = i + 1;
+  std::shuffle(priorities.begin(), priorities.end(), rng);
+  std::vector<Request> requests;
+  for (int i = 0; i < robots; ++i) {
+    Request r;
+    r.robot = i + 1;
+    r.priority = priorities[static_cast<std::size_t>(i)];
+    r.start = cells[static_cast<std::size_t>(i)];
+    r.goal = cells[static_cast<std::size_t>(robots + i)];
+    requests.push_back(r);
+  }
+  return requests;
+}
+
+TEST(CoordinatorEventsTest, RandomFleetsAreConflictFreeAndTerminate) {
+  std::mt19937 rng(7);
+  const auto k = demoKinematics();
+  std::size_t decisions = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    const auto map = randomGrid(rng, 9, 7, 0.15);
+    const int n = 6 + trial % 6;
+    Coordinator c(map, k);
+    const auto report = c.coordinate(randomRequests(rng, map, n));
+    decisions += report.decisions.size();
+    // Termination bound of the fallback: at most n(n+1) re-coordinations.
+    EXPECT_LE(report.decisions.size(), static_cast<std::size_t>(n * (n + 1)));
+    EXPECT_TRUE(report.conflicts_after.empty()) << "trial " << trial;
+    expectValid(c, "trial " + std::to_string(trial));
+  }
+  EXPECT_GT(decisions, 20u);  // the fleets did conflict
+}
+
+TEST(CoordinatorEventsTest, RandomEventSequencesKeepTheFleetConflictFree) {
+  std::mt19937 rng(11);
+  const auto k = demoKinematics();
+  std::map<std::string, int> played;
+  for (int trial = 0; trial < 150; ++trial) {
+    const auto map = randomGrid(rng, 10, 7, 0.12);
+    Coordinator c(map, k);
+    c.coordinate(randomRequests(rng, map, 8));
+    expectValid(c, "initial");
+    RobotId next_id = 100;
+    for (int step = 0; step < 16; ++step) {
+      const auto robots = c.robots();
+      const double base = std::max(0.0, c.now());
+      std::uniform_int_distribution<int> kind(0, 4);
+      const auto before = snapshot(c);
+      std::optional<EventResult> result;
+      std::string what;
+      switch (kind(rng)) {
+        case 0: {  // late at a station still ahead
+          std::vector<std::pair<RobotId, std::size_t>> options;
+          for (const RobotId id : robots) {
+            if (c.status(id) != RobotStatus::Planned) continue;
+            const auto& visits = c.itinerary(id).visits;
+            for (std::size_t i = 1; i + 1 < visits.size(); ++i) {
+              if (visits[i].t_in >= base) options.emplace_back(id, i);
+            }
+          }
+          if (options.empty()) break;
+          const auto [id, i] = options[std::uniform_int_distribution<std::size_t>(0, options.size() - 1)(rng)];
+          const double delay = std::uniform_real_distribution<double>(2.0, 30.0)(rng);
+          what = "late " + std::to_string(id);
+          result = c.robotLate(id, c.itinerary(id).visits[i].station, delay);
+          break;
+        }
+        case 1: {  // fault
+          std::vector<RobotId> options;
+          for (const RobotId id : robots) {
+            if (c.status(id) == RobotStatus::Planned || c.status(id) == RobotStatus::Held) options.push_back(id);
+          }
+          if (options.empty()) break;
+          const RobotId id = options[std::uniform_int_distribution<std::size_t>(0, options.size() - 1)(rng)];
+          what = "fault " + std::to_string(id);
+          result = c.robotFault(id, base + std::uniform_real_distribution<double>(0.0, 25.0)(rng));
+          break;
+        }
+        case 2: {  // clear
+          std::vector<RobotId> options;
+          for (const RobotId id : robots) {
+            if (c.status(id) == RobotStatus::Faulted) options.push_back(id);
+          }
+          if (options.empty()) break;
+          const RobotId id = options[std::uniform_int_distribution<std::size_t>(0, options.size() - 1)(rng)];
+          what = "clear " + std::to_string(id);
+          result = c.faultCleared(id, base + std::uniform_real_distribution<double>(5.0, 40.0)(rng));
+          break;
+        }
+        case 3: {  // a new request from a station nobody holds from now on
+          const double now = base + std::uniform_real_distribution<double>(0.0, 10.0)(rng);
+          std::vector<StationIndex> free;
+          for (StationIndex s = 0; s < map.stationCount(); ++s) {
+            const auto& holds = c.table().stationHolds(s);
+            if (std::all_of(holds.begin(), holds.end(),
+                            [&](const reservation::StationHold& h) { return h.t_out < now - 1.0; })) {
+              free.push_back(s);
+            }
+          }
+          if (free.size() < 2) break;
+          std::shuffle(free.begin(), free.end(), rng);
+          Request r;
+          r.robot = next_id++;
+          r.priority = std::uniform_int_distribution<int>(1, 9)(rng);
+          r.start = free[0];
+          r.goal = free[1];
+          r.release = now;
+          what = "request " + std::to_string(r.robot);
+          result = c.addRequest(r, now);
+          break;
+        }
+        case 4: {  // remove
+          if (robots.size() < 3) break;
+          const RobotId id = robots[std::uniform_int_distribution<std::size_t>(0, robots.size() - 1)(rng)];
+          what = "remove " + std::to_string(id);
+          result = c.removeRobot(id, base + 1.0);
+          break;
+        }
+      }
+      if (!result) continue;
+      ++played[what.substr(0, what.find(' '))];
+      std::string where = "trial " + std::to_string(trial) + " step " + std::to_string(step) + " (" + what + ")";
+      for (const auto& change : result->changes) {
+        where += "\n  " + std::to_string(change.robot) + " " + toString(change.what) + " " +
+                 toString(change.strategy) + ": " + change.why;
+      }
+      expectValid(c, where);
+      expectUntouched(c, before, *result, where);
+      EXPECT_TRUE(result->conflicts_after.empty()) << where;
+      if (::testing::Test::HasFatalFailure()) return;
+    }
+  }
+  for (const char* kind : {"late", "fault", "clear", "request", "remove"}) {
+    EXPECT_GT(played[kind], 5) << kind;
+  }
+}
+
+/// 0 - 1 - 2 - 3 - 4, a spur 5 at station 1 and (optionally) a spur 6 at 3.
+track::TrackMap lineWithSpurs(bool spur_at_3) {
+  track::TrackMap map;
+  for (int i = 0; i < 5; ++i) map.addStation({i + 1, track::StationKind::Junction, {i * 5.0, 0.0}, ""});
+  map.addStation({6, track::StationKind::Workstation, {5.0, 5.0}, ""});
+  for (StationIndex i = 0; i + 1 < 5; ++i) map.addSegment(i, i + 1);
+  map.addSegment(1, 5);
+  if (spur_at_3) {
+    map.addStation({7, track::StationKind::Workstation, {15.0, 5.0}, ""});
+    map.addSegment(3, 6);
+  }
+  return map;
+}
+
+// Robot 1 (P1) drives 0 → 4 and passes station 2, where robot 2 (P2) stands,
+// at 8.5 s; robot 2's target 3 lies on robot 1's way.
+TEST(CoordinatorEventsTest, TheLowerRobotDodgesIntoASpurToLetTheHigherPass) {
+  const auto map = lineWithSpurs(true);
+  Coordinator c(map, demoKinematics());
+  const auto report = c.coordinate({{1, 1, 0, 4, 0.0, "r1"}, {2, 2, 2, 3, 0.0, "r2"}});
+  EXPECT_FALSE(report.conflicts_before.empty());
+  expectValid(c, "dodge");
+  EXPECT_EQ(c.strategy(1), Strategy::Initial);
+  EXPECT_EQ(c.strategy(2), Strategy::Replanning);
+  const auto route = c.itinerary(2).route();
+  EXPECT_NE(std::find(route.begin(), route.end(), 6u), route.end());  // the spur at 3
+  EXPECT_EQ(c.itinerary(2).goal(), 3u);
+}
+
+// Without the spur at 3, robot 2 can neither wait at its start (robot 1 would
+// drive through it) nor get out of the way in time: no feasible plan. The
+// fallback lets it stand and makes robot 1 plan around it; nothing conflicts.
+TEST(CoordinatorEventsTest, NoFeasiblePlanFallsBackToStandingInsteadOfAConflict) {
+  const auto map = lineWithSpurs(false);
+  Coordinator c(map, demoKinematics());
+  const auto report = c.coordinate({{1, 1, 0, 4, 0.0, "r1"}, {2, 2, 2, 3, 0.0, "r2"}});
+  EXPECT_FALSE(report.conflicts_before.empty());
+  EXPECT_TRUE(report.conflicts_after.empty());
+  expectValid(c, "fallback");
+  const bool held = std::any_of(report.decisions.begin(), report.decisions.end(),
+                                [](const Decision& d) { return d.chosen == Strategy::Hold; });
+  EXPECT_TRUE(held);
+  // Robot 2 was planned after robot 1 stood aside; the line is then blocked
+  // by robot 2 parked at 3, so robot 1 is the one left standing (reported, not a conflict).
+  EXPECT_EQ(c.status(2), RobotStatus::Planned);
+  EXPECT_EQ(c.itinerary(2).goal(), 3u);
+  EXPECT_EQ(c.status(1), RobotStatus::Held);
+  EXPECT_EQ(c.itinerary(1).goal(), 0u);
+  EXPECT_LE(report.decisions.size(), 2u * 3u);
+}
+
+TEST(CoordinatorEventsTest, CopiesAreIndependentSnapshots) {
+  std::mt19937 rng(3);
+  const auto map = randomGrid(rng, 8, 6, 0.1);
+  Coordinator c(map, demoKinematics());
+  c.coordinate(randomRequests(rng, map, 6));
+  const auto before = snapshot(c);
+  Coordinator copy = c;
+  copy.robotFault(c.robots().front(), 5.0);
+  EXPECT_EQ(c.status(c.robots().front()), RobotStatus::Planned);
+  const auto after = snapshot(c);
+  for (const auto& [id, it] : before) EXPECT_EQ(after.at(id).visits.size(), it.visits.size());
+  expectValid(copy, "copy");
+  expectValid(c, "original");
+}
+
+}  // namespace
+}  // namespace rail_planner::coordination
