@@ -9,6 +9,7 @@
 #include <string>
 
 #include "planning/internal/goal_bounds.hpp"
+#include "planning/internal/search_containers.hpp"
 #include "planning/internal/search_graph.hpp"
 
 namespace rail_planner::planning {
@@ -96,7 +97,6 @@ struct TimeWindowPlanner::Impl {
     double weighted;  // eq. (8)
     double distance;
     std::uint32_t parent;
-    std::uint32_t next;  // next label of the same (arc, class) node
     std::uint32_t gap;   // safe interval index at the station
     std::uint32_t in_arc;
     StationIndex station;
@@ -110,15 +110,14 @@ struct TimeWindowPlanner::Impl {
     Time g;
     std::uint32_t label;
   };
-  // Max-heap comparator giving the best entry first: lower f1, then lower f2,
-  // then later t_in (deeper first), then the older label. A functor, so the
-  // heap operations inline it.
-  struct Worse {
+  // The best entry first: lower f1, then lower f2, then later t_in (deeper
+  // first), then the older label.
+  struct Better {
     bool operator()(const HeapEntry& a, const HeapEntry& b) const {
-      if (a.f1 != b.f1) return a.f1 > b.f1;
-      if (a.f2 != b.f2) return a.f2 > b.f2;
-      if (a.g != b.g) return a.g < b.g;
-      return a.label > b.label;
+      if (a.f1 != b.f1) return a.f1 < b.f1;
+      if (a.f2 != b.f2) return a.f2 < b.f2;
+      if (a.g != b.g) return a.g > b.g;
+      return a.label < b.label;
     }
   };
 
@@ -142,14 +141,12 @@ struct TimeWindowPlanner::Impl {
     bonus[kTurn] = pass[kTurn] - pass[kStraight] - delta;
     bonus[kGoal] = 0.0;
     bonus[kStart] = 0.0;
+    min_pass = std::min(pass[kStraight], pass[kTurn]);
     // Without any turning pass (MAPF mode, turn_angle_deg = 180) every state
     // at a station behaves the same whichever arc it came by: key the labels
     // by station then, which cuts the states by the station degree.
     station_keyed = std::all_of(graph->arc_classes.begin(), graph->arc_classes.end(),
                                 [](std::uint8_t c) { return c == 1; });
-    const std::size_t nodes = station_keyed ? graph->stationCount() : 2 * graph->arcCount();
-    head.assign(nodes, kNone);
-    stamp.assign(nodes, 0);
   }
 
   Configuration config;
@@ -160,27 +157,22 @@ struct TimeWindowPlanner::Impl {
   double lag_straight;
   double lag_turn;
   bool station_keyed = false;
+  double min_pass = 0.0;  // min(t_s, t_g)
 
   // Reused between calls: no allocation per expansion once warm.
   std::vector<Label> labels;
-  std::vector<HeapEntry> heap;
-  std::vector<std::uint32_t> head;
-  std::vector<std::uint32_t> stamp;
-  std::uint32_t generation = 0;
+  internal::QuaternaryHeap<HeapEntry, Better> heap;
+  internal::LabelIndex index;  // (node, safe interval) -> label
   std::vector<std::uint32_t> chain;
 
   void beginQuery() {
     labels.clear();
     heap.clear();
-    if (++generation == 0) {  // wrapped: reset the stamps once every 2^32 queries
-      std::fill(stamp.begin(), stamp.end(), 0);
-      generation = 1;
-    }
+    index.clear();
   }
 
   void push(std::uint32_t label, double f1, double f2) {
-    heap.push_back(HeapEntry{f1, f2, labels[label].t_in, label});
-    std::push_heap(heap.begin(), heap.end(), Worse{});
+    heap.push(HeapEntry{f1, f2, labels[label].t_in, label});
   }
 
   Result plan(const PlanRequest& request, const reservation::ReservationTable& table,
@@ -257,8 +249,8 @@ TimeWindowPlanner::Result TimeWindowPlanner::Impl::plan(const PlanRequest& reque
   const double t_e = pass[kGoal];
   const auto h2 = [&](StationIndex s) { return distance_weight * v_s * h[s]; };
 
-  labels.push_back(Label{since, 0.0, 0.0, 0.0, kNone, kNone,
-                         static_cast<std::uint32_t>(*start_gap), kNone, start, 0, kStart, false});
+  labels.push_back(Label{since, 0.0, 0.0, 0.0, kNone, static_cast<std::uint32_t>(*start_gap), kNone,
+                         start, 0, kStart, false});
   push(0, since + h[start] + t_e, h2(start));
   std::uint32_t best_goal = kNone;
   std::size_t pruned_by_deadline = 0;
@@ -280,13 +272,9 @@ TimeWindowPlanner::Result TimeWindowPlanner::Impl::plan(const PlanRequest& reque
       ++pruned_by_deadline;
       return;
     }
-    if (stamp[node] != generation) {
-      stamp[node] = generation;
-      head[node] = kNone;
-    }
-    for (std::uint32_t l = head[node]; l != kNone; l = labels[l].next) {
-      Label& label = labels[l];
-      if (label.gap != gap_index) continue;
+    std::uint32_t& slot = index.findOrAdd((static_cast<std::uint64_t>(node) << 32) | gap_index);
+    if (slot != internal::LabelIndex::kAbsent) {
+      Label& label = labels[slot];
       if (label.closed) return;
       if (t_in < label.t_in || (t_in == label.t_in && cost2 < label.cost2)) {
         label.t_in = t_in;
@@ -295,23 +283,21 @@ TimeWindowPlanner::Result TimeWindowPlanner::Impl::plan(const PlanRequest& reque
         label.distance = distance;
         label.turns = turns;
         label.parent = parent;
-        push(l, f1, cost2 + h2(p));
+        push(slot, f1, cost2 + h2(p));
         ++result.generated;
       }
       return;
     }
-    const auto index = static_cast<std::uint32_t>(labels.size());
-    labels.push_back(Label{t_in, cost2, weighted, distance, parent, head[node], gap_index, in_arc,
-                           p, turns, cls, false});
-    head[node] = index;
-    push(index, f1, cost2 + h2(p));
+    const auto fresh = static_cast<std::uint32_t>(labels.size());
+    slot = fresh;
+    labels.push_back(Label{t_in, cost2, weighted, distance, parent, gap_index, in_arc, p, turns,
+                           cls, false});
+    push(fresh, f1, cost2 + h2(p));
     ++result.generated;
   };
 
   while (!heap.empty()) {
-    std::pop_heap(heap.begin(), heap.end(), Worse{});
-    const HeapEntry entry = heap.back();
-    heap.pop_back();
+    const HeapEntry entry = heap.pop();
     Label& current = labels[entry.label];
     if (current.closed || entry.g != current.t_in) continue;  // stale
     if (current.cls == kGoal) {
@@ -372,13 +358,17 @@ TimeWindowPlanner::Result TimeWindowPlanner::Impl::plan(const PlanRequest& reque
       const double distance_p = distance_q + g.arc_length[b];
       const std::int32_t turns_p = turns_q + (turn_here ? 1 : 0);
       const std::size_t gap_count = table.gapCount(p);
+      // One binary search per arc: the first interval that can hold the
+      // shorter of the two passes (each class skips what it cannot use).
+      const std::size_t first_gap =
+          gap_count == 1 ? 0 : table.firstGapEndingAfter(p, tin_lo + min_pass);
 
       for (std::uint8_t cls_p = 0; cls_p < 3; ++cls_p) {
         if ((classes & (1u << cls_p)) == 0) continue;
         const double lag_p = cls_p == kTurn ? lag_turn : lag_straight;
         const double pass_min = pass[cls_p];
         const Duration occupancy = lag_q + gap_time + lag_p;
-        std::size_t i = cls_p == kGoal ? gap_count - 1 : table.firstGapEndingAfter(p, tin_lo + pass_min);
+        std::size_t i = cls_p == kGoal ? gap_count - 1 : first_gap;
         for (; i < gap_count; ++i) {
           const reservation::SafeInterval interval = table.gap(p, i);
           if (interval.start > tin_hi || interval.start == kInfiniteTime) break;
@@ -401,7 +391,7 @@ TimeWindowPlanner::Result TimeWindowPlanner::Impl::plan(const PlanRequest& reque
               if (best.t_in < t_in_p || (best.t_in == t_in_p && best.cost2 <= cost2)) continue;
             }
             best_goal = static_cast<std::uint32_t>(labels.size());
-            labels.push_back(Label{t_in_p, cost2, weighted_p, distance_p, label_index, kNone,
+            labels.push_back(Label{t_in_p, cost2, weighted_p, distance_p, label_index,
                                    static_cast<std::uint32_t>(i), b, p, turns_p, kGoal, false});
             push(best_goal, arrival, cost2);
             ++result.generated;

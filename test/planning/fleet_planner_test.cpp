@@ -50,6 +50,8 @@ TEST(FleetPlannerTest, RandomFleetsOnRandomTracksAreConflictFree) {
       }
       FleetOptions options;
       options.max_restarts = seed % 2;  // both failure policies
+      // Both ways of treating robots not yet planned; Lazy repairs around failures.
+      options.unplanned_starts = (seed / 2) % 2 == 0 ? UnplannedStarts::Held : UnplannedStarts::Lazy;
       const FleetPlan plan = planner.plan(requests, options);
       ASSERT_EQ(plan.robots.size(), count);
       expectConflictFree(map, kinematics, plan.itineraries());
@@ -65,10 +67,9 @@ TEST(FleetPlannerTest, RandomFleetsOnRandomTracksAreConflictFree) {
           continue;
         }
         ++planned;
-        if (requests[i].start == requests[i].goal) {
-          ASSERT_EQ(robot.itinerary.visits.size(), 1u);
+        if (requests[i].start == requests[i].goal && robot.itinerary.visits.size() == 1) {
           EXPECT_DOUBLE_EQ(robot.itinerary.arrival, requests[i].release_time);
-          continue;
+          continue;  // already there (otherwise it makes way and comes back)
         }
         EXPECT_EQ(robot.itinerary.visits.front().station, requests[i].start);
         EXPECT_EQ(robot.itinerary.visits.back().station, requests[i].goal);
@@ -214,6 +215,48 @@ TEST(FleetPlannerTest, AGoalHolderIsPlannedFirst) {
   ASSERT_TRUE(retried.complete());
   EXPECT_EQ(retried.robots[0].rank, 1u);
   expectConflictFree(map, kinematics, retried.itineraries());
+}
+
+TEST(FleetPlannerTest, LazyStartsLetAnEarlierRobotPassAndRepairAroundFailures) {
+  // A corridor 0 .. 9 with a spur 10 off station 6. Robot 1 (priority 1)
+  // runs 0 → 9; robot 2 stands at 5 and must go to the spur. Held: robot 1
+  // cannot pass robot 2 standing at 5, so robot 2 is planned first (blockers
+  // first). Lazy: robot 1 plans straight through 5 and robot 2 has to be in
+  // the spur before robot 1 comes by, which it can.
+  track::TrackMap map = line(10);
+  addStation(map, 11, 6.0, 1.0);
+  map.addSegment(6, 10);
+  const auto kinematics = railKinematics();
+  FleetPlanner planner(TimeWindowPlanner::Configuration(map, kinematics));
+  const std::vector<FleetRequest> requests{fleetRequest(1, 1, 0, 9), fleetRequest(2, 2, 5, 10)};
+  for (const auto mode : {UnplannedStarts::Held, UnplannedStarts::Lazy}) {
+    FleetOptions options;
+    options.unplanned_starts = mode;
+    const FleetPlan plan = planner.plan(requests, options);
+    ASSERT_TRUE(plan.complete()) << plan.summary();
+    expectConflictFree(map, kinematics, plan.itineraries());
+    if (mode == UnplannedStarts::Lazy) {
+      EXPECT_EQ(plan.robots[0].rank, 0u);
+      EXPECT_NEAR(plan.robots[0].itinerary.waiting, 0.0, 1e-9);
+    } else {
+      EXPECT_EQ(plan.robots[1].rank, 0u);  // the blocker went first
+    }
+  }
+  // Lazy on a plain lane 0 .. 6: robot 2 (at 4, to 5) cannot get out of
+  // robot 1's way, fails and stands at 4 for ever; robot 1, planned through
+  // 4 before, is planned again around it and cannot reach 6 either. Both
+  // fail, and the plan is still conflict-free (nobody drives through 4).
+  const auto lane = line(7);
+  FleetPlanner lane_planner(TimeWindowPlanner::Configuration(lane, kinematics));
+  FleetOptions lazy;
+  lazy.unplanned_starts = UnplannedStarts::Lazy;
+  lazy.retry_failed_last = false;
+  const FleetPlan repaired =
+      lane_planner.plan({fleetRequest(1, 1, 0, 6), fleetRequest(2, 2, 4, 5)}, lazy);
+  EXPECT_EQ(repaired.robots[1].status != PlanStatus::Success, true);
+  EXPECT_EQ(repaired.robots[0].status, PlanStatus::WindowInfeasible);
+  EXPECT_EQ(repaired.failures, 2u);
+  expectConflictFree(lane, kinematics, repaired.itineraries());
 }
 
 TEST(FleetPlannerTest, TwoRobotsSwappingOnALaneFailAndStandStill) {
