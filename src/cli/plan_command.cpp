@@ -168,7 +168,7 @@ void printDecision(std::ostream& out, const Coordinator& c, const Decision& d) {
   const auto row = [&](const char* name, const coordination::StrategyFigures& f, double time_pct,
                        double dist_pct) {
     if (!f.feasible) {
-      table.add({name, "infeasible: " + f.reason, "-", "-", "-"});
+      table.add({name, (f.reason.rfind("not run", 0) == 0 ? "" : "infeasible: ") + f.reason, "-", "-", "-"});
       return;
     }
     table.add({name, routeText(map, c.kinematics(), f.route),
@@ -186,6 +186,8 @@ void printDecision(std::ostream& out, const Coordinator& c, const Decision& d) {
                 : " (arrives earlier; saves " + fixed(cmp.saving_pct, 2) + " % of the other strategy's time)");
   } else if (d.chosen == Strategy::Hold) {
     out << " (no feasible plan: it stands where it is)";
+  } else if (d.replanning.reason.rfind("not run", 0) == 0) {
+    out << " (no route can arrive earlier)";
   } else {
     out << " (the only feasible strategy)";
   }

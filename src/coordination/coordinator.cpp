@@ -297,8 +297,10 @@ struct Coordinator::State {
                                                 const std::vector<StationIndex>& route,
                                                 const timing::Itinerary& initial,
                                                 const Conflict& trigger, std::string why,
-                                                bool may_replan = true) {
+                                                bool may_replan = true,
+                                                const reservation::ReservationTable* against = nullptr) {
     ensurePlanner();
+    const reservation::ReservationTable& table = against != nullptr ? *against : this->table;
     Decision d;
     d.robot = r.request.robot;
     d.priority = r.priority;
@@ -320,6 +322,17 @@ struct Coordinator::State {
     timing::Itinerary replanned;
     if (!may_replan) {
       d.replanning.reason = "its front is already on the next segment: it can only wait";
+    } else if (dw) {
+      // No route can arrive before the planner's admissible bound: when delay
+      // waiting already meets it, replanning cannot win (a route at the bound
+      // is also a shortest one, so not even the tie-break), and is not run.
+      const Duration bound = planner->lowerBound(anchor.station, r.request.goal);
+      const Time earliest = std::max(anchor.t_in + bound,
+                                     anchor.earliest_departure + bound - model.turnPass() - model.straightPass());
+      if (waited.arrival <= earliest + 1e-9) {
+        may_replan = false;
+        d.replanning.reason = "not run: delay waiting arrives at the earliest time any route could";
+      }
     }
     planning::PlanRequest request;
     request.robot = r.request.robot;
@@ -351,6 +364,10 @@ struct Coordinator::State {
                             (planned.message.empty() ? "" : " (" + planned.message + ")");
     }
 
+    if (!may_replan && dw) {
+      d.chosen = Strategy::DelayWaiting;
+      return {d, waited};
+    }
     if (d.delay_waiting.feasible && d.replanning.feasible) {
       const double a = d.delay_waiting.arrival;
       const double b = d.replanning.arrival;
@@ -470,12 +487,75 @@ struct Coordinator::State {
         }
         continue;
       }
+      // No plan fits around everyone: the priority rule proper, the robot plans
+      // against the robots above it (and what nobody can change any more), and
+      // the lower robots in its way re-coordinate after it.
+      if (!initial) {
+        if (auto higher = decideAgainstHigher(r, p.anchor, route, work, why, t, queue)) {
+          auto [d2, chosen2] = std::move(*higher);
+          r.itinerary = chosen2;
+          r.status = RobotStatus::Planned;
+          r.strategy = d2.chosen;
+          r.intended_route = chosen2.route();
+          table.reserve(r.itinerary);
+          if (decisions) decisions->push_back(d2);
+          if (result) {
+            RobotChange change;
+            change.robot = id;
+            change.what = was_held ? RobotChange::What::Resumed : RobotChange::What::Replanned;
+            change.why = why + " (planned before the lower robots in its way)";
+            change.strategy = d2.chosen;
+            change.arrival_before = arrival_before;
+            change.arrival_after = r.itinerary.arrival;
+            change.decision = d2;
+            upsertChange(*result, change);
+          }
+          continue;
+        }
+      }
       // Fallback: no feasible plan. It stands where it is (planned before the
       // robots that block it), and those are re-coordinated around it.
       if (decisions) decisions->push_back(decision);
       if (strategies) (*strategies)[id] = Strategy::Hold;
       holdRobot(r, p.anchor, t, initial, queue, why, decision, result, held_now, arrival_before);
     }
+  }
+
+  /// The coordination rule against the robots ranked above `r` only: a copy of
+  /// the table without the lower robots' plans (their fixed parts stay). When
+  /// it finds a plan, the lower robots that conflict with it are queued (their
+  /// plans leave the table: only their fixed parts stay). Rare and dearer than
+  /// decide(): it touches every lower robot's reservations.
+  std::optional<std::pair<Decision, timing::Itinerary>> decideAgainstHigher(
+      const RobotRecord& r, const Anchor& anchor, const std::vector<StationIndex>& route,
+      const Work& work, const std::string& why, Time t, std::map<Rank, Work>& queue) {
+    reservation::ReservationTable higher = table;
+    const Rank mine = rank(r);
+    for (const auto& [id, o] : robots) {
+      if (id == r.request.robot || o.fixed() || o.status == RobotStatus::Held) continue;
+      if (rank(o) < mine || queue.count(rank(o))) continue;
+      higher.release(id);
+      higher.reserve(committed(o, t));
+    }
+    auto [decision, chosen] = decide(r, anchor, route, r.itinerary,
+                                     work.has_trigger ? work.trigger : Conflict{}, why, true, &higher);
+    if (decision.chosen == Strategy::Hold) return std::nullopt;
+    for (const Conflict& c : detector.conflictsWith(chosen, table)) {
+      for (std::size_t i = 1; i < c.robots.size(); ++i) {
+        const auto found = robots.find(c.robots[i]);
+        if (found == robots.end() || found->second.fixed() || found->first == r.request.robot) continue;
+        if (found->second.status == RobotStatus::Held || queue.count(rank(found->second))) continue;
+        table.release(found->first);
+        table.reserve(committed(found->second, t));
+        Work w;
+        w.why = describeConflict(found->first, c) + " with robot " + std::to_string(r.request.robot) +
+                ", which has the higher priority and no other way";
+        w.trigger = c;
+        w.has_trigger = true;
+        queue.emplace(rank(found->second), w);
+      }
+    }
+    return std::make_pair(decision, chosen);
   }
 
   /// The fallback of processQueue(): the robot stands at its anchor for good;
