@@ -8,7 +8,10 @@
 //   is timed in the same run; the counter `ratio` = planner time / classic
 //   time per query is the figure (goal <= 1). `warm` keeps the goal tables
 //   cached (a planner serving many requests), `cold` drops them before every
-//   query (the table is built inside the timed query).
+//   query (the table is built inside the timed query). The others are all
+//   released at 0 (the worst case: the network is saturated and a new robot
+//   waits minutes); `Stream` releases them one every 3.6 s over an hour and
+//   the query robot at 30 min.
 // * BM_Fleet: whole-fleet plans of 100, 500 and 1,000 robots on fab20k (load
 //   port to load port, priorities 1-3) from scratch (new planner: cold goal tables): total time, per-robot time,
 //   how many were planned.
@@ -24,6 +27,7 @@
 #include <numeric>
 #include <random>
 #include <string>
+#include <tuple>
 
 #include "rail_planner/planning/fleet_planner.hpp"
 #include "rail_planner/planning/mapf_mode.hpp"
@@ -72,11 +76,14 @@ struct Scene {
   std::unique_ptr<planning::FleetPlan> fleet;
   std::vector<std::pair<common::StationIndex, common::StationIndex>> queries;
   std::size_t planned = 0;
+  double release = 0.0;  // of the query robot
 };
 
-const Scene* scene(const std::string& map_file, std::size_t others) {
-  static std::map<std::pair<std::string, std::size_t>, std::unique_ptr<Scene>> scenes;
-  const auto key = std::make_pair(map_file, others);
+/// `spread_s`: the others are released one by one over that many seconds
+/// (0: all at once, the worst case), and the query robot in the middle of it.
+const Scene* scene(const std::string& map_file, std::size_t others, double spread_s) {
+  static std::map<std::tuple<std::string, std::size_t, double>, std::unique_ptr<Scene>> scenes;
+  const auto key = std::make_tuple(map_file, others, spread_s);
   auto& slot = scenes[key];
   if (slot) return slot.get();
   const std::string path = sharedPath(map_file);
@@ -95,8 +102,10 @@ const Scene* scene(const std::string& map_file, std::size_t others) {
     r.robot = static_cast<common::RobotId>(i + 1);
     r.start = stations[2 * i];
     r.goal = stations[2 * i + 1];
+    r.release_time = others == 0 ? 0.0 : spread_s * static_cast<double>(i) / static_cast<double>(others);
     requests.push_back(r);
   }
+  s->release = spread_s / 2.0;
   planning::FleetPlanner planner(planning::TimeWindowPlanner::Configuration(map, railKinematics()));
   planning::FleetOptions options;
   options.time_limit_s = 600.0;
@@ -106,23 +115,29 @@ const Scene* scene(const std::string& map_file, std::size_t others) {
   for (std::size_t i = 2 * others; s->queries.size() < 64 && i + 1 < stations.size(); i += 2) {
     const auto start = stations[i];
     const auto goal = stations[i + 1];
-    if (!table.gapContaining(start, 0.0) || table.permanentHold(goal)) continue;
+    // The query robot stands at its start: take starts nobody else uses (the
+    // others were planned without it) and goals nobody parks on.
+    if (!table.stationHolds(start).empty() || table.permanentHold(goal)) continue;
     s->queries.emplace_back(start, goal);
   }
   slot = std::move(s);
   return slot.get();
 }
 
-void singleRobot(benchmark::State& state, const std::string& map_file, bool warm) {
+void singleRobot(benchmark::State& state, const std::string& map_file, bool warm,
+                 double spread_s = 0.0,
+                 planning::TimeWindowPlanner::Heuristic heuristic =
+                     planning::TimeWindowPlanner::Heuristic::Stations) {
   const std::size_t others = static_cast<std::size_t>(state.range(0));
-  const Scene* s = scene(map_file, others);
+  const Scene* s = scene(map_file, others, spread_s);
   if (s == nullptr) {
     state.SkipWithError(("absent: ../shared/data/" + map_file).c_str());
     return;
   }
   const auto& map = s->grid.track;
   const auto kinematics = railKinematics();
-  planning::TimeWindowPlanner planner(planning::TimeWindowPlanner::Configuration(map, kinematics));
+  planning::TimeWindowPlanner planner(
+      planning::TimeWindowPlanner::Configuration(map, kinematics, {}, heuristic));
   const routing::ClassicDijkstra classic(map, kinematics);
 
   // The classic Dijkstra on the same queries, in this run.
@@ -155,6 +170,7 @@ void singleRobot(benchmark::State& state, const std::string& map_file, bool warm
     request.robot = 100000;
     request.start = q.first;
     request.goal = q.second;
+    request.release_time = s->release;
     const auto t0 = Clock::now();
     const auto result = planner.plan(request, s->fleet->reservations);
     planner_s += std::chrono::duration<double>(Clock::now() - t0).count();
@@ -176,10 +192,40 @@ void BM_SingleRobot_Fab20k_Cold(benchmark::State& state) { singleRobot(state, "f
 void BM_SingleRobot_Den520d_Warm(benchmark::State& state) { singleRobot(state, "mapf/dev/den520d.map", true); }
 void BM_SingleRobot_Den520d_Cold(benchmark::State& state) { singleRobot(state, "mapf/dev/den520d.map", false); }
 
+// The turn-aware per-arc bound (TimeWindowPlanner::Heuristic::Arcs).
+constexpr auto kArcs = planning::TimeWindowPlanner::Heuristic::Arcs;
+void BM_SingleRobot_Fab20k_Arcs_Warm(benchmark::State& state) {
+  singleRobot(state, "fab/fab20k.map", true, 0.0, kArcs);
+}
+void BM_SingleRobot_Fab20k_Arcs_Cold(benchmark::State& state) {
+  singleRobot(state, "fab/fab20k.map", false, 0.0, kArcs);
+}
+void BM_SingleRobot_Den520d_Arcs_Warm(benchmark::State& state) {
+  singleRobot(state, "mapf/dev/den520d.map", true, 0.0, kArcs);
+}
+void BM_SingleRobot_Den520d_Arcs_Cold(benchmark::State& state) {
+  singleRobot(state, "mapf/dev/den520d.map", false, 0.0, kArcs);
+}
+
+// Lighter traffic: the others released one every 3.6 s over an hour, the
+// query robot at 30 min (tasks arriving every few seconds).
+void BM_SingleRobot_Fab20k_Stream_Warm(benchmark::State& state) {
+  singleRobot(state, "fab/fab20k.map", true, 3600.0);
+}
+void BM_SingleRobot_Den520d_Stream_Warm(benchmark::State& state) {
+  singleRobot(state, "mapf/dev/den520d.map", true, 3600.0);
+}
+
 BENCHMARK(BM_SingleRobot_Fab20k_Warm)->Arg(0)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SingleRobot_Fab20k_Cold)->Arg(0)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SingleRobot_Den520d_Warm)->Arg(0)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SingleRobot_Den520d_Cold)->Arg(0)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SingleRobot_Fab20k_Arcs_Warm)->Arg(0)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SingleRobot_Fab20k_Arcs_Cold)->Arg(0)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SingleRobot_Den520d_Arcs_Warm)->Arg(0)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SingleRobot_Den520d_Arcs_Cold)->Arg(0)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SingleRobot_Fab20k_Stream_Warm)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SingleRobot_Den520d_Stream_Warm)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 void BM_Fleet_Fab20k(benchmark::State& state) {
   const std::string path = sharedPath("fab/fab20k.map");

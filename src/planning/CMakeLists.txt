@@ -1,4 +1,5 @@
 target_sources(rail_planner_core PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/internal/arc_bounds.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/internal/goal_bounds.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/internal/search_graph.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/time_window_planner.cpp

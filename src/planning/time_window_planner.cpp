@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "planning/internal/arc_bounds.hpp"
 #include "planning/internal/goal_bounds.hpp"
 #include "planning/internal/search_containers.hpp"
 #include "planning/internal/search_graph.hpp"
@@ -55,8 +56,8 @@ constexpr std::uint8_t kStart = 3;  // stands at the start (no arrival arc)
 
 TimeWindowPlanner::Configuration::Configuration(const track::TrackMap& map,
                                                 const track::Kinematics& kinematics,
-                                                PlannerWeights weights)
-    : map_(&map), model_(kinematics), weights_(std::move(weights)) {
+                                                PlannerWeights weights, Heuristic heuristic)
+    : map_(&map), model_(kinematics), weights_(std::move(weights)), heuristic_(heuristic) {
   const double minimum = kinematics.minimumSegmentLength();
   for (const track::Segment& segment : map.segments()) {
     if (segment.length_m < minimum) {
@@ -121,12 +122,15 @@ struct TimeWindowPlanner::Impl {
     }
   };
 
-  Impl(Configuration configuration, std::size_t cache_capacity)
+  Impl(Configuration configuration, std::size_t cache_capacity, std::size_t arc_cache_capacity)
       : config(std::move(configuration)),
         graph(config.graph_),
         cache(*graph, config.kinematics().straight_speed_mps,
               std::min(0.0, config.windowModel().turnPass() - config.windowModel().straightPass()),
-              cache_capacity) {
+              cache_capacity),
+        arc_cache(*graph, config.windowModel().straightPass(), config.windowModel().turnPass(),
+                  config.windowModel().goalEntry(), arc_cache_capacity),
+        arc_mode(config.heuristic() == Heuristic::Arcs) {
     const auto& model = config.windowModel();
     pass[kStraight] = model.straightPass();
     pass[kTurn] = model.turnPass();
@@ -142,6 +146,11 @@ struct TimeWindowPlanner::Impl {
     bonus[kGoal] = 0.0;
     bonus[kStart] = 0.0;
     min_pass = std::min(pass[kStraight], pass[kTurn]);
+    // On a 4-connected lattice where every heading change is a turn, each
+    // turn still needed costs at least t_g − t_s more than the table says.
+    turn_extra = pass[kTurn] - pass[kStraight];
+    use_turn_bound = graph->lattice && turn_extra > 0.0 &&
+                     config.kinematics().turn_angle_deg < 90.0;
     // Without any turning pass (MAPF mode, turn_angle_deg = 180) every state
     // at a station behaves the same whichever arc it came by: key the labels
     // by station then, which cuts the states by the station degree.
@@ -152,12 +161,17 @@ struct TimeWindowPlanner::Impl {
   Configuration config;
   std::shared_ptr<const internal::SearchGraph> graph;
   internal::GoalBoundCache cache;
+  internal::ArcBoundCache arc_cache;
+  bool arc_mode = false;
   double pass[4];
   double bonus[4];
   double lag_straight;
   double lag_turn;
   bool station_keyed = false;
+  const std::vector<double> empty_bounds;
   double min_pass = 0.0;  // min(t_s, t_g)
+  double turn_extra = 0.0;  // t_g − t_s
+  bool use_turn_bound = false;
 
   // Reused between calls: no allocation per expansion once warm.
   std::vector<Label> labels;
@@ -210,10 +224,16 @@ TimeWindowPlanner::Result TimeWindowPlanner::Impl::plan(const PlanRequest& reque
     return result;
   };
 
-  const internal::GoalBoundCache::Bounds h = cache.get(request.goal);
+  // Station mode: h = the station table; arc mode: R = the per-arc table
+  // (only one of them is built).
   const StationIndex start = request.start;
   const StationIndex goal = request.goal;
-  if (h[start] == kInfiniteTime) {
+  // The station table is cheap (breadth-first on uniform tracks) and gives
+  // the tie-break's distance bound, so arc mode builds it too.
+  const internal::GoalBoundCache::Bounds h = cache.get(goal);
+  const std::vector<double>& R = arc_mode ? arc_cache.get(goal) : empty_bounds;
+  const bool reachable = h[start] != kInfiniteTime;
+  if (!reachable) {
     return fail(PlanStatus::NoPath, "the track joins no route from the start to the goal");
   }
   if (const auto hold = table.permanentHold(goal)) {
@@ -247,11 +267,20 @@ TimeWindowPlanner::Result TimeWindowPlanner::Impl::plan(const PlanRequest& reque
   const double turn_weight = config.weights().turn_weight;
   const double v_s = config.kinematics().straight_speed_mps;
   const double t_e = pass[kGoal];
+  // The tie-break cost's bound: v_s · (the station table) is a distance lower bound.
   const auto h2 = [&](StationIndex s) { return distance_weight * v_s * h[s]; };
 
   labels.push_back(Label{since, 0.0, 0.0, 0.0, kNone, static_cast<std::uint32_t>(*start_gap), kNone,
                          start, 0, kStart, false});
-  push(0, since + h[start] + t_e, h2(start));
+  // The robot parks in the goal's last safe interval, so it arrives no
+  // earlier than that interval's start + t_e, however close it is: a second
+  // lower bound on every state's arrival. max() of it and t_in + h is still
+  // monotone along every path, so A* stays exact; when another robot passes
+  // the goal late, the states before then tie at this bound and the search
+  // runs straight to the goal to wait there instead of trying everything
+  // that could arrive earlier.
+  const Time goal_free = table.gap(goal, table.gapCount(goal) - 1).start + t_e;
+  push(0, std::max(since + h[start] + t_e, goal_free), h2(start));
   std::uint32_t best_goal = kNone;
   std::size_t pruned_by_deadline = 0;
 
@@ -267,7 +296,18 @@ TimeWindowPlanner::Result TimeWindowPlanner::Impl::plan(const PlanRequest& reque
                          std::uint32_t in_arc, std::uint8_t cls, Time t_in, std::uint32_t parent,
                          double weighted, double distance, std::int32_t turns) {
     const double cost2 = distance_weight * weighted + turn_weight * turns;
-    const double f1 = t_in + h[p] + t_e + bonus[cls];
+    double bound;
+    if (arc_mode) {
+      bound = t_in + (cls == kGoal ? t_e : arc_cache.classBound(R, in_arc, cls == kTurn));
+    } else {
+      bound = t_in + h[p] + t_e + bonus[cls];
+    }
+    if (use_turn_bound && !arc_mode) {
+      // The pass at p is straight (class S) or one of the turns (class T).
+      const int turns_after = g.turnsStillNeeded(p, g.arc_heading[in_arc], goal);
+      bound += turn_extra * (cls == kTurn ? std::max(0, turns_after - 1) : turns_after);
+    }
+    const double f1 = std::max(bound, goal_free);
     if (f1 > request.deadline) {
       ++pruned_by_deadline;
       return;
@@ -451,9 +491,9 @@ timing::Itinerary TimeWindowPlanner::Impl::reconstruct(const PlanRequest& reques
 // ------------------------------------------------------------------- facade --
 
 namespace {
-std::size_t defaultCacheCapacity(const track::TrackMap& map) {
-  // At most 8 bytes a station (4 on uniform tracks).
-  const std::size_t bytes_per_table = std::max<std::size_t>(1, map.stationCount()) * sizeof(double);
+std::size_t defaultCacheCapacity(std::size_t entries) {
+  // At most 8 bytes an entry (station or arc; 4 for stations on uniform tracks).
+  const std::size_t bytes_per_table = std::max<std::size_t>(1, entries) * sizeof(double);
   const std::size_t budget = std::size_t{256} << 20;
   return std::clamp<std::size_t>(budget / bytes_per_table, 8, 4096);
 }
@@ -461,8 +501,10 @@ std::size_t defaultCacheCapacity(const track::TrackMap& map) {
 
 TimeWindowPlanner::TimeWindowPlanner(Configuration configuration, std::size_t goal_cache_capacity) {
   const std::size_t capacity =
-      goal_cache_capacity == 0 ? defaultCacheCapacity(configuration.map()) : goal_cache_capacity;
-  impl_ = std::make_unique<Impl>(std::move(configuration), capacity);
+      goal_cache_capacity == 0 ? defaultCacheCapacity(configuration.map().stationCount()) : goal_cache_capacity;
+  const std::size_t arc_capacity =
+      goal_cache_capacity == 0 ? defaultCacheCapacity(2 * configuration.map().segmentCount()) : goal_cache_capacity;
+  impl_ = std::make_unique<Impl>(std::move(configuration), capacity, arc_capacity);
 }
 
 TimeWindowPlanner::~TimeWindowPlanner() = default;
@@ -488,10 +530,17 @@ Duration TimeWindowPlanner::lowerBound(StationIndex station, StationIndex goal) 
   if (station >= impl_->config.map().stationCount()) {
     throw std::out_of_range("[TimeWindowPlanner::lowerBound] station index out of range");
   }
+  if (impl_->arc_mode) {
+    const auto& bound = impl_->arc_cache.get(goal);
+    return impl_->arc_cache.stationBound(bound, station, goal);
+  }
   const Duration h = impl_->cache.get(goal)[station];
   return h == kInfiniteTime ? kInfiniteTime : h + impl_->pass[kGoal];
 }
 
-void TimeWindowPlanner::clearGoalCache() { impl_->cache.clear(); }
+void TimeWindowPlanner::clearGoalCache() {
+  impl_->cache.clear();
+  impl_->arc_cache.clear();
+}
 
 }  // namespace rail_planner::planning

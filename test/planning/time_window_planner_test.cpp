@@ -35,11 +35,17 @@ PlanRequest request(common::RobotId robot, StationIndex start, StationIndex goal
 
 // ------------------------------------------------------------ free network --
 
-TEST(TimeWindowPlannerTest, AloneItsTimeEqualsClassicDijkstraOnRandomTracks) {
+class HeuristicTest : public ::testing::TestWithParam<TimeWindowPlanner::Heuristic> {};
+
+INSTANTIATE_TEST_SUITE_P(BothBounds, HeuristicTest,
+                         ::testing::Values(TimeWindowPlanner::Heuristic::Stations,
+                                           TimeWindowPlanner::Heuristic::Arcs));
+
+TEST_P(HeuristicTest, AloneItsTimeEqualsClassicDijkstraOnRandomTracks) {
   const auto kinematics = railKinematics();
   for (std::uint32_t seed = 1; seed <= 6; ++seed) {
     const auto map = test::randomTrack(seed, 9, 11, 0.35);
-    const TimeWindowPlanner::Configuration config(map, kinematics);
+    const TimeWindowPlanner::Configuration config(map, kinematics, {}, GetParam());
     TimeWindowPlanner planner(config);
     const routing::ClassicDijkstra classic(map, kinematics);
     const ReservationTable empty(map, kinematics);
@@ -122,11 +128,11 @@ double bruteForceFastest(const track::TrackMap& map, const timing::WindowModel& 
   return best;
 }
 
-TEST(TimeWindowPlannerTest, AloneItIsNoSlowerThanAnySimplePath) {
+TEST_P(HeuristicTest, AloneItIsNoSlowerThanAnySimplePath) {
   const auto kinematics = railKinematics();
   for (std::uint32_t seed = 11; seed <= 14; ++seed) {
     const auto map = test::randomTrack(seed, 3, 4, 0.6);
-    const TimeWindowPlanner::Configuration config(map, kinematics);
+    const TimeWindowPlanner::Configuration config(map, kinematics, {}, GetParam());
     TimeWindowPlanner planner(config);
     const ReservationTable empty(map, kinematics);
     for (StationIndex from = 0; from < map.stationCount(); ++from) {
@@ -142,6 +148,54 @@ TEST(TimeWindowPlannerTest, AloneItIsNoSlowerThanAnySimplePath) {
       }
     }
   }
+}
+
+TEST_P(HeuristicTest, LowerBoundsAreAdmissibleAndTheArcBoundIsExactAlone) {
+  const auto kinematics = railKinematics();
+  const auto map = test::randomTrack(31, 8, 8, 0.5);
+  TimeWindowPlanner planner(TimeWindowPlanner::Configuration(map, kinematics, {}, GetParam()));
+  const routing::ClassicDijkstra classic(map, kinematics);
+  const ReservationTable empty(map, kinematics);
+  const timing::WindowModel model(kinematics);
+  for (StationIndex goal = 0; goal < map.stationCount(); goal += 7) {
+    for (StationIndex s = 0; s < map.stationCount(); s += 3) {
+      if (s == goal) continue;
+      const auto fastest = classic.fastest(s, goal);
+      ASSERT_TRUE(fastest.found);
+      // From the front entering zone s by the best arc to the arrival: never
+      // more than the free-track time (which starts with t_0, not a full pass).
+      const double bound = planner.lowerBound(s, goal);
+      EXPECT_LE(bound, fastest.travel_time_s + model.straightPass() - model.startExit() +
+                           (model.turnPass() - model.straightPass()) + 1e-9);
+    }
+  }
+  EXPECT_DOUBLE_EQ(planner.lowerBound(5, 5), model.goalEntry());
+}
+
+TEST(TimeWindowPlannerTest, BothBoundsFindTheSameArrivalsAmongOthers) {
+  const auto kinematics = railKinematics();
+  const auto map = test::randomTrack(41, 10, 10, 0.4);
+  TimeWindowPlanner stations(TimeWindowPlanner::Configuration(map, kinematics));
+  TimeWindowPlanner arcs(TimeWindowPlanner::Configuration(map, kinematics, {},
+                                                         TimeWindowPlanner::Heuristic::Arcs));
+  ReservationTable table(map, kinematics);
+  std::mt19937 random(41);
+  const auto ends = test::distinctStations(random, 40, map.stationCount());
+  std::vector<timing::Itinerary> all;
+  std::size_t fewer = 0;
+  for (std::size_t i = 0; i + 1 < ends.size(); i += 2) {
+    const auto r = request(static_cast<common::RobotId>(i), ends[i], ends[i + 1]);
+    const auto a = stations.plan(r, table);
+    const auto b = arcs.plan(r, table);
+    ASSERT_EQ(a.status, b.status);
+    if (!a) continue;
+    EXPECT_NEAR(a.itinerary.arrival, b.itinerary.arrival, 1e-9) << "robot " << i;
+    fewer += b.expansions <= a.expansions ? 1 : 0;
+    table.reserve(b.itinerary);
+    all.push_back(b.itinerary);
+  }
+  EXPECT_GT(fewer, all.size() / 2);  // the turn-aware bound rarely searches more
+  expectConflictFree(map, kinematics, all);
 }
 
 TEST(TimeWindowPlannerTest, StartEqualsGoalParksAtOnce) {

@@ -111,16 +111,19 @@ struct FleetPlan {
  * itinerary. Every robot's first visit starts at the epoch.
  *
  * Failure policy, in this order:
- *  1. Blockers first (blockers_first): when a robot finds no plan (goal
- *     blocked, or no conflict-free windows), it is planned once more with
- *     the standing holds of the robots not yet planned lifted; if that
- *     succeeds, the standing robots on that route (its goal among them) are
- *     planned first, recursively, and the robot tries again. A cycle (two
+ *  1. Blockers first (blockers_first, Held only): when a robot finds no
+ *     plan (goal blocked, or no conflict-free windows), it is planned once
+ *     more with the standing holds of the robots not yet planned lifted; if
+ *     that succeeds, the standing robots on that route (its goal among them)
+ *     are planned first, recursively, and the robot tries again. A cycle (two
  *     robots each standing on the other's only way) stays a failure.
  *  2. A robot that still fails (no route, goal blocked, no conflict-free
  *     windows, time up) stays standing at its start: its hold stays in the
  *     table for ever and its RobotPlan carries the status and the standing
- *     itinerary. The others go on being planned around it.
+ *     itinerary. The others go on being planned around it. With Lazy starts,
+ *     every robot already planned whose route meets that start is planned
+ *     again around the standing robot (and may fail in turn), so the plan
+ *     stays conflict-free.
  *  3. Retry last (retry_failed_last): once everyone has had a turn, the
  *     failed robots are planned again in their order (robots that were
  *     standing in their way have left by then), as long as a round succeeds

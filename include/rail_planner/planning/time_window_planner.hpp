@@ -96,6 +96,20 @@ struct SearchGraph;
  */
 class TimeWindowPlanner {
  public:
+  /// The A* lower bound, built once per goal and cached.
+  enum class Heuristic {
+    /// Per station: the least Σ (L / v_s + δ) to the goal (the values of
+    /// routing::GoalDistanceTable; breadth-first on uniform tracks, so very
+    /// cheap to build), sharpened by the pass class and, on 4-connected
+    /// lattices, by the turns still geometrically needed.
+    Stations,
+    /// Per arrival arc: the free-track Table 1 time to the goal with every
+    /// turn counted (exact when no one is in the way, so free-space queries
+    /// touch little more than their route), at the price of a Dijkstra over
+    /// the arcs per goal (about ten times the station table's build).
+    Arcs
+  };
+
   /// What the planner is for: immutable, cheap to copy (shares its precomputed graph).
   class Configuration {
    public:
@@ -103,23 +117,27 @@ class TimeWindowPlanner {
      * @param map the track; referenced, must outlive the configuration
      * @param kinematics Table 1 parameters (same as the reservation tables')
      * @param weights the objective's weights
+     * @param heuristic the A* lower bound (results are the same either way;
+     *        only the work differs)
      * @throw std::invalid_argument on invalid kinematics, a segment shorter
      *        than L_a + L_n (ERRATA 5), an occupancy vector of the wrong size
      *        or with negative / non-finite entries, or negative weights
      */
     Configuration(const track::TrackMap& map, const track::Kinematics& kinematics,
-                  PlannerWeights weights = {});
+                  PlannerWeights weights = {}, Heuristic heuristic = Heuristic::Stations);
 
     const track::TrackMap& map() const { return *map_; }
     const track::Kinematics& kinematics() const { return model_.kinematics(); }
     const timing::WindowModel& windowModel() const { return model_; }
     const PlannerWeights& weights() const { return weights_; }
+    Heuristic heuristic() const { return heuristic_; }
 
    private:
     friend class TimeWindowPlanner;
     const track::TrackMap* map_;
     timing::WindowModel model_;
     PlannerWeights weights_;
+    Heuristic heuristic_;
     std::shared_ptr<const internal::SearchGraph> graph_;
   };
 

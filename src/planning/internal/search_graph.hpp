@@ -30,8 +30,37 @@ struct SearchGraph {
   /// For arc a = q → p: bit 0 when some pass through p after a is straight,
   /// bit 1 when some pass turns (p always has a way on: back along a).
   std::vector<std::uint8_t> arc_classes;
+  std::vector<std::uint32_t> arc_reverse;       // the arc of the same segment the other way
+
+  /// True when the track is a 4-connected lattice: every segment one length
+  /// and axis-aligned, every station on integer lattice coordinates (all
+  /// raster and Moving AI maps). Then each arc has a heading and the planner
+  /// can bound the turns still needed (see turnsStillNeeded()).
+  bool lattice = false;
+  std::vector<std::int32_t> lattice_x;   // per station
+  std::vector<std::int32_t> lattice_y;
+  std::vector<std::uint8_t> arc_heading;  // per arc: 0 +x, 1 +y, 2 −x, 3 −y
 
   std::size_t stationCount() const { return arc_begin.size() - 1; }
+
+  /**
+   * On a lattice, a lower bound on the number of heading changes of any path
+   * that leaves station `at` heading `heading` and ends at `goal`: 0 when the
+   * goal is straight ahead (or here), 1 when it is ahead or beside off the
+   * line, or straight behind, 2 when it is behind off the line. Each move
+   * lowers it by at most 1, and only a heading change can lower it.
+   */
+  int turnsStillNeeded(common::StationIndex at, std::uint8_t heading,
+                       common::StationIndex goal) const {
+    static constexpr int kUx[4] = {1, 0, -1, 0};
+    static constexpr int kUy[4] = {0, 1, 0, -1};
+    const long dx = static_cast<long>(lattice_x[goal]) - lattice_x[at];
+    const long dy = static_cast<long>(lattice_y[goal]) - lattice_y[at];
+    const long forward = dx * kUx[heading] + dy * kUy[heading];
+    const long lateral = -dx * kUy[heading] + dy * kUx[heading];
+    if (lateral == 0) return forward >= 0 ? 0 : 1;
+    return forward >= 0 ? 1 : 2;
+  }
   std::size_t arcCount() const { return arc_target.size(); }
 };
 
