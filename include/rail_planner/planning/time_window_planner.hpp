@@ -81,10 +81,13 @@ struct SearchGraph;
  * opposite directions, capacity, FIFO and closures. The search ends parked at
  * the goal: the goal's last safe interval must be open-ended.
  *
- * A* with the lower bound of routing::GoalDistanceTable (same values; built
- * here by breadth-first search when all segments have one length, cached per
- * goal, least recently used evicted), sharpened by the known pass class of a
- * state.
+ * A* on the earliest arrival, with a lower bound per goal (see Heuristic;
+ * cached, least recently used evicted) sharpened by the known pass class of
+ * a state, and with a second bound: the robot parks in the goal's last safe
+ * interval, so it cannot arrive before that interval starts (+ t_e). Without
+ * it, a goal that another robot passes late would make the search try every
+ * way of arriving earlier. When no pass can turn (MAPF mode), states are
+ * keyed by station rather than by arrival arc.
  * Earliest arrival is exact. The tie-break criteria (weighted distance, then
  * turns) order labels of equal arrival and decide between labels reaching a
  * state at the same time; a later arrival at a state is never kept for a
