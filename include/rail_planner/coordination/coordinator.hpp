@@ -186,17 +186,30 @@ struct CoordinatorOptions {
  *
  * Events (robotLate, robotFault, faultCleared, addRequest, removeRobot) work
  * from "now": what each robot has done by then, and the station it is in (or
- * driving into), is fixed. The event's robot gets a tentative plan; the robots
- * whose plans conflict with what is fixed (its stopped body, its closures, its
- * delayed window) must change whatever their priority; for the rest of its
- * tentative plan the priority rule decides: if it conflicts with a higher
- * robot, the event's robot re-coordinates, otherwise the lower robots in
- * conflict with it do. The affected robots re-coordinate in priority order,
- * each against everything else in the table (the unaffected robots' plans,
- * the affected ones already re-planned, the fixed parts of the others), so no
- * new conflict arises and no other robot is touched: unaffected itineraries
- * stay bit for bit. Termination as above (each affected robot once, plus the
- * bounded fallback).
+ * driving into, once its front has left the zone before), is fixed. The
+ * event's robot gets a tentative plan; the robots whose plans conflict with
+ * what is fixed (its stopped body, its closures, its delayed window) must
+ * change whatever their priority; for the rest of its tentative plan the
+ * priority rule decides: if it conflicts with a higher robot, the event's robot
+ * re-coordinates, otherwise the lower robots in conflict with it do. The
+ * affected robots re-coordinate in priority order, each against everything
+ * else in the table (the unaffected robots' plans, the affected ones already
+ * re-planned, the fixed parts of the others), so no new conflict arises and no
+ * other robot is touched: unaffected itineraries stay bit for bit. When no plan
+ * fits around everyone, the robot plans against the robots above it only (the
+ * rule proper) and the lower robots in its way are queued after it; the queue
+ * is processed in rank order, so each robot is taken once per wave.
+ *
+ * What cannot change is never planned through: a robot whose fixed part meets
+ * a fault's closure stops there too (Stranded, resumes with the fault); one
+ * whose fixed part meets another robot's (it is already driving into the
+ * station a late robot now holds longer) brakes: with its rear still in a zone
+ * it waits there, on open track it stops, the segment closed behind it, and
+ * drives into the next station as soon as that is free (its itinerary is then
+ * split in two pieces, see itineraries()). A robot that must stand but would
+ * trap one of those goes to the nearest station where it can stand instead.
+ * Termination as above: each affected robot once per wave, a new wave only
+ * after a hold, at most one hold per robot per event.
  *
  * Copying a Coordinator snapshots its state (the planner is shared).
  */

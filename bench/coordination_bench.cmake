@@ -1,0 +1,1 @@
+rail_planner_add_bench(coordination_bench SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/coordination_bench.cpp)
