@@ -187,7 +187,7 @@ void printDecision(std::ostream& out, const Coordinator& c, const Decision& d) {
   } else if (d.chosen == Strategy::Hold) {
     out << " (no feasible plan: it stands where it is)";
   } else if (d.replanning.reason.rfind("not run", 0) == 0) {
-    out << " (no route can arrive earlier)";
+    out << " (no route arrives earlier)";
   } else {
     out << " (the only feasible strategy)";
   }
@@ -263,7 +263,9 @@ void runPlan(const PlanArgs& args) {
       << scenario.events.size() << " events\n";
   if (!scenario.description.empty()) out << "  " << scenario.description << '\n';
 
-  Coordinator coordinator(map, kin);
+  coordination::CoordinatorOptions coordinator_options;
+  coordinator_options.bound_replanning_by_delay_waiting = false;  // Table 7 shows both figures
+  Coordinator coordinator(map, kin, coordinator_options);
   const auto report = coordinator.coordinate(requests);
   std::map<common::RobotId, std::string> classic_label;
   for (const auto& it : report.before) classic_label[it.robot] = "classic";

@@ -290,6 +290,50 @@ struct Coordinator::State {
 
   // ------------------------------------------------------------ decide ----
 
+  /// Whether `goal` can be reached from `from` over track that is not shut for
+  /// good: closures without end, and stations held for good by parked or
+  /// standing robots (the goal may not be one of those). O(stations) when
+  /// something is shut for good, O(1) otherwise.
+  bool reachableForGood(const reservation::ReservationTable& t, StationIndex from,
+                        StationIndex goal) const {
+    std::vector<char> shut_station;
+    std::vector<char> shut_segment;
+    bool any = false;
+    for (const auto& c : t.closures()) {
+      if (c.until != kInfiniteTime) continue;
+      auto& list = c.resource == timing::Closure::Resource::Station ? shut_station : shut_segment;
+      if (list.empty()) {
+        list.assign(c.resource == timing::Closure::Resource::Station ? map->stationCount()
+                                                                      : map->segmentCount(), 0);
+      }
+      list[c.index] = 1;
+      any = true;
+    }
+    if (!any) return true;
+    const auto blocked = [&](StationIndex s) {
+      if (!shut_station.empty() && shut_station[s]) return true;
+      const auto& holds = t.stationHolds(s);
+      return !holds.empty() && holds.back().latest_out == kInfiniteTime && t.permanentHold(s).has_value();
+    };
+    if (from == goal) return !blocked(goal);
+    std::vector<char> seen(map->stationCount(), 0);
+    std::vector<StationIndex> stack{from};
+    seen[from] = 1;
+    while (!stack.empty()) {
+      const StationIndex s = stack.back();
+      stack.pop_back();
+      for (const auto& next : map->neighbours(s)) {
+        if (seen[next.station]) continue;
+        if (!shut_segment.empty() && shut_segment[next.segment]) continue;
+        if (blocked(next.station)) continue;
+        if (next.station == goal) return true;
+        seen[next.station] = 1;
+        stack.push_back(next.station);
+      }
+    }
+    return false;
+  }
+
   /// The coordination rule for one robot against everything in the table
   /// (which must not hold the robot): delay waiting on `route`, replanning
   /// from the anchor; the earlier arrival wins, ties the shorter distance.
@@ -308,6 +352,16 @@ struct Coordinator::State {
     d.why = std::move(why);
     d.initial = figures(initial);
 
+    // A goal cut off for good (closed track with no end, robots parked for
+    // good) makes both strategies infeasible: say so without searching the
+    // whole time-expanded network to find out.
+    if (!reachableForGood(table, anchor.station, r.request.goal)) {
+      d.delay_waiting.reason = d.replanning.reason =
+          "station " + sid(r.request.goal) + " cannot be reached while the track stays closed";
+      d.delay_waiting.route = anchor.prefix.empty() ? route : initial.route();
+      d.chosen = Strategy::Hold;
+      return {d, timing::Itinerary{}};
+    }
     timing::Itinerary waited;
     const auto dw = scheduleFixedRoute(*map, model, table, anchor, route, r.request.robot,
                                        r.request.priority, occupancy.get());
@@ -341,6 +395,20 @@ struct Coordinator::State {
     request.goal = r.request.goal;
     request.standing_since = anchor.t_in;
     request.release_time = std::max(anchor.t_in, anchor.earliest_departure - model.startExit());
+    // The planner starts a robot standing at `start` (a start pass, t_0); a
+    // robot in the middle of its route passes the anchor straight or turning,
+    // which is longer. Give the planner the longest pass (its times are then
+    // no earlier than the real ones); the exact re-timing below takes the
+    // slack back. (PlanRequest has no "arriving from": see the notes.)
+    Duration slack = 0.0;
+    if (!anchor.prefix.empty()) {
+      const Duration longest = std::max(model.straightPass(), model.turnPass());
+      request.release_time = std::max(request.release_time, anchor.t_in + longest - model.startExit());
+      slack = longest - std::min(model.straightPass(), model.turnPass()) +
+              std::max(model.bodyLag(timing::PassKind::Turn), model.bodyLag(timing::PassKind::Straight));
+    }
+    const bool bounded = dw && options.bound_replanning_by_delay_waiting;
+    if (bounded) request.deadline = waited.arrival + kTieTolerance + slack;
     planning::TimeWindowPlanner::Options limits;
     limits.time_limit_s = options.planner_time_limit_s;
     limits.max_expansions = options.planner_max_expansions;
@@ -359,6 +427,8 @@ struct Coordinator::State {
       } else {
         d.replanning.reason = "the planner's route " + timed.reason;
       }
+    } else if (bounded && planned.status == planning::PlanStatus::WindowInfeasible) {
+      d.replanning.reason = "not run to the end: no route arrives earlier than delay waiting";
     } else {
       d.replanning.reason = std::string("planner: ") + planned.toString() +
                             (planned.message.empty() ? "" : " (" + planned.message + ")");
@@ -570,11 +640,19 @@ struct Coordinator::State {
     r.strategy = Strategy::Hold;
     if (r.intended_route.empty()) r.intended_route = r.itinerary.route();
     r.itinerary = holdAt(r, anchor);
-    // Standing where it is must not trap a robot that can no longer change
-    // (already driving in, faulted, held): then it clears the way to the
-    // nearest station where it can stand for good.
+    // In the middle of the track a robot standing for good blocks the lane:
+    // after an event it first clears the way to the nearest free spur (a dead
+    // end, where it blocks no one) and waits there. Standing where it is must
+    // not trap a robot that can no longer change (already driving in, faulted,
+    // held) either: then it goes to the nearest station where it can stand.
     bool evaded = false;
-    for (const Conflict& c : detector.conflictsWith(r.itinerary, table)) {
+    if (!initial && map->neighbours(anchor.station).size() > 1) {
+      if (auto away = evade(r, anchor, true)) {
+        r.itinerary = *away;
+        evaded = true;
+      }
+    }
+    for (const Conflict& c : evaded ? std::vector<Conflict>{} : detector.conflictsWith(r.itinerary, table)) {
       bool unavoidable = c.kind == ConflictKind::Closure;
       for (std::size_t i = 1; i < c.robots.size() && !unavoidable; ++i) {
         const auto found = robots.find(c.robots[i]);
@@ -584,7 +662,7 @@ struct Coordinator::State {
                       (!initial && !detector.detect({r.itinerary, committed(o, t)}).empty());
       }
       if (!unavoidable) continue;
-      if (auto away = evade(r, anchor)) {
+      if (auto away = evade(r, anchor, false)) {
         r.itinerary = *away;
         evaded = true;
       }
@@ -632,27 +710,39 @@ struct Coordinator::State {
   /// The nearest stations (by hops) where the robot can go from its anchor and
   /// stand for good, without conflict: the way out for a robot that has no
   /// plan to its goal but may not stay where it is.
-  std::optional<timing::Itinerary> evade(const RobotRecord& r, const Anchor& anchor) {
+  std::optional<timing::Itinerary> evade(const RobotRecord& r, const Anchor& anchor, bool spurs_only) {
     ensurePlanner();
-    constexpr std::size_t kCandidates = 24;
+    // Candidates by hops over track not shut for good; spurs_only: dead ends
+    // (one neighbour) nobody holds for good, the first few found.
+    const std::size_t wanted = spurs_only ? 4 : 12;
+    const std::size_t scan_limit = spurs_only ? 4000 : wanted + 1;
     std::vector<StationIndex> order{anchor.station};
+    std::vector<StationIndex> candidates;
     std::vector<char> seen(map->stationCount(), 0);
     seen[anchor.station] = 1;
-    for (std::size_t head = 0; head < order.size() && order.size() < kCandidates + 1; ++head) {
+    for (std::size_t head = 0; head < order.size() && order.size() < scan_limit &&
+                               candidates.size() < wanted; ++head) {
       for (const auto& next : map->neighbours(order[head])) {
         if (seen[next.station]) continue;
         seen[next.station] = 1;
+        if (table.permanentHold(next.station)) continue;
         order.push_back(next.station);
+        if (!spurs_only || map->neighbours(next.station).size() == 1) candidates.push_back(next.station);
       }
     }
-    for (std::size_t i = 1; i < order.size(); ++i) {
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
       planning::PlanRequest request;
       request.robot = r.request.robot;
       request.priority = r.request.priority;
       request.start = anchor.station;
-      request.goal = order[i];
+      request.goal = candidates[i];
       request.standing_since = anchor.t_in;
       request.release_time = std::max(anchor.t_in, anchor.earliest_departure - model.startExit());
+      if (!anchor.prefix.empty()) {  // the longest pass at the anchor, as in decide()
+        request.release_time = std::max(request.release_time,
+                                        anchor.t_in + std::max(model.straightPass(), model.turnPass()) -
+                                            model.startExit());
+      }
       planning::TimeWindowPlanner::Options limits;
       limits.time_limit_s = options.planner_time_limit_s;
       limits.max_expansions = options.planner_max_expansions;

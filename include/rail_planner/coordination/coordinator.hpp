@@ -146,6 +146,13 @@ struct CoordinatorOptions {
   std::size_t planner_max_expansions = 0;
   /// Goal tables the planner caches (0: the planner's default for the map).
   std::size_t goal_cache_capacity = 0;
+  /// Replanning searches only for routes that arrive no later than delay
+  /// waiting (the planner's deadline = delay waiting's arrival): the decision
+  /// is the same (the rule takes the earlier, ties the shorter), the search
+  /// far smaller. The price: when delay waiting wins, replanning's figures are
+  /// not known (reported as "no route arrives earlier"). Off for reports that
+  /// show both figures (the `plan` command's Table 7).
+  bool bound_replanning_by_delay_waiting = true;
   /// After every event, run the full ConflictDetector on the whole fleet into
   /// EventResult::conflicts_after (O(fleet); off for real-time use, where
   /// conflicts_after covers the changed robots only).
