@@ -267,7 +267,9 @@ struct Coordinator::State {
 
   /// What of a robot's itinerary can no longer change at `t`.
   timing::Itinerary committed(const RobotRecord& r, Time t) const {
-    if (r.fixed() || r.status == RobotStatus::Held || r.itinerary.empty()) return r.itinerary;
+    // (A held robot on its way to where it waits commits like any other; one
+    // standing there commits its open-ended hold: its last visit.)
+    if (r.fixed() || r.itinerary.empty()) return r.itinerary;
     const Position p = position(r, t);
     if (p.at_goal) return r.itinerary;
     timing::Itinerary c = r.itinerary;
@@ -498,7 +500,7 @@ struct Coordinator::State {
       // Its fixed part meets something: on closed track (a fault) it stops
       // there too; otherwise (e.g. the station it drives into is held longer by
       // a late robot) it brakes and drives on as soon as it can.
-      if (!initial && r.status != RobotStatus::Held) {
+      if (!initial) {
         const auto hits = detector.conflictsWith(committed(r, t), table);
         if (!hits.empty()) {
           RobotId fault_cause = -2;
@@ -658,8 +660,7 @@ struct Coordinator::State {
         const auto found = robots.find(c.robots[i]);
         if (found == robots.end()) continue;
         const RobotRecord& o = found->second;
-        unavoidable = o.fixed() || o.status == RobotStatus::Held ||
-                      (!initial && !detector.detect({r.itinerary, committed(o, t)}).empty());
+        unavoidable = o.fixed() || (!initial && !detector.detect({r.itinerary, committed(o, t)}).empty());
       }
       if (!unavoidable) continue;
       if (auto away = evade(r, anchor, false)) {
@@ -693,7 +694,6 @@ struct Coordinator::State {
         const RobotId other = c.robots[i];
         const auto found = robots.find(other);
         if (found == robots.end() || found->second.fixed() || other == id) continue;
-        if (found->second.status == RobotStatus::Held) continue;
         if (queue.count(rank(found->second))) continue;
         table.release(other);
         table.reserve(initial ? startWindow(found->second) : committed(found->second, t));
@@ -774,10 +774,16 @@ struct Coordinator::State {
   /// robots ahead of it in its direction (they entered first) drive off first.
   Time closureStart(common::SegmentIndex segment, StationIndex from, Time my_enter, Time t,
                     RobotId robot) const {
+    // A robot ahead whose next pass is not fixed yet may still turn there,
+    // which keeps its rear on this segment L_a/v_g (not L_a/v_s) after t_in.
+    const Duration extra = std::max(0.0, model.bodyLag(timing::PassKind::Turn) -
+                                             model.bodyLag(timing::PassKind::Straight));
     Time start = t;
     for (const auto& passage : table.passages(segment, from)) {
       if (passage.robot == robot || passage.enter >= my_enter) continue;
-      if (passage.exit >= t) start = std::max(start, passage.exit + reservation::ReservationTable::kClearance);
+      if (passage.exit + extra >= t) {
+        start = std::max(start, passage.exit + extra + reservation::ReservationTable::kClearance);
+      }
     }
     return start;
   }
@@ -892,14 +898,15 @@ struct Coordinator::State {
       return;
     }
     r.itinerary = chosen;
-    r.status = RobotStatus::Planned;
-    r.strategy = decision.chosen;
-    r.intended_route = chosen.route();
+    // A held robot braking keeps standing where its hold was: still no plan to its goal.
+    r.status = chosen.goal() == r.request.goal ? RobotStatus::Planned : RobotStatus::Held;
+    r.strategy = r.status == RobotStatus::Held ? Strategy::Hold : decision.chosen;
+    if (r.status == RobotStatus::Planned) r.intended_route = chosen.route();
     table.reserve(r.itinerary);
     if (result) {
       RobotChange change;
       change.robot = id;
-      change.what = RobotChange::What::Replanned;
+      change.what = r.status == RobotStatus::Held ? RobotChange::What::Held : RobotChange::What::Replanned;
       change.why = why;
       change.strategy = decision.chosen;
       change.arrival_before = arrival_before;
