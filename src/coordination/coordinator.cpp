@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <set>
 #include <stdexcept>
 #include <unordered_set>
@@ -410,19 +409,8 @@ struct Coordinator::State {
       slack = longest - std::min(model.straightPass(), model.turnPass()) +
               std::max(model.bodyLag(timing::PassKind::Turn), model.bodyLag(timing::PassKind::Straight));
     }
-    bool bounded = dw && options.bound_replanning_by_delay_waiting;
+    const bool bounded = dw && options.bound_replanning_by_delay_waiting;
     if (bounded) request.deadline = waited.arrival + kTieTolerance + slack;
-    // When waiting cannot help (e.g. the route crosses a fault), a quick first
-    // candidate: the fastest classic route around what is shut for good,
-    // timed exactly. The planner then only looks for something earlier.
-    timing::Itinerary detour;
-    if (!dw && may_replan && options.bound_replanning_by_delay_waiting) {
-      detour = classicDetour(r, anchor, table);
-      if (!detour.empty()) {
-        bounded = true;
-        request.deadline = detour.arrival + kTieTolerance + slack;
-      }
-    }
     planning::TimeWindowPlanner::Options limits;
     limits.time_limit_s = options.planner_time_limit_s;
     limits.max_expansions = options.planner_max_expansions;
@@ -435,18 +423,12 @@ struct Coordinator::State {
       // the anchor, which the planner sees as a start).
       const auto timed = scheduleFixedRoute(*map, model, table, anchor, planned.itinerary.route(),
                                             r.request.robot, r.request.priority, occupancy.get());
-      if (timed && (detour.empty() || timed.itinerary.arrival <= detour.arrival)) {
+      if (timed) {
         replanned = timed.itinerary;
-        d.replanning = figures(replanned);
-      } else if (!detour.empty()) {
-        replanned = detour;
         d.replanning = figures(replanned);
       } else {
         d.replanning.reason = "the planner's route " + timed.reason;
       }
-    } else if (!detour.empty()) {
-      replanned = detour;  // the planner found nothing earlier
-      d.replanning = figures(replanned);
     } else if (bounded && planned.status == planning::PlanStatus::WindowInfeasible) {
       d.replanning.reason = "not run to the end: no route arrives earlier than delay waiting";
     } else {
@@ -473,34 +455,6 @@ struct Coordinator::State {
       return {d, timing::Itinerary{}};
     }
     return {d, d.chosen == Strategy::Replanning ? replanned : waited};
-  }
-
-  /// The fastest classic route from the anchor to the goal around the track
-  /// shut for good (closures without end, stations held for good), timed
-  /// against the table; empty when there is none or it has no timing.
-  timing::Itinerary classicDetour(const RobotRecord& r, const Anchor& anchor,
-                                  const reservation::ReservationTable& t) const {
-    const auto& closures = t.closures();
-    const double v = model.kinematics().straight_speed_mps;
-    const auto shut = [&](const routing::ArcView& arc) {
-      for (const auto& c : closures) {
-        if (c.until != kInfiniteTime) continue;
-        if (c.resource == timing::Closure::Resource::Segment ? c.index == arc.segment
-                                                               : c.index == arc.to) {
-          return true;
-        }
-      }
-      const auto& holds = t.stationHolds(arc.to);
-      return !holds.empty() && holds.back().latest_out == kInfiniteTime && t.permanentHold(arc.to);
-    };
-    const auto route = dijkstra->shortestByWeights(
-        anchor.station, r.request.goal, [&](const routing::ArcView& arc) {
-          return shut(arc) ? std::numeric_limits<double>::infinity() : arc.length_m / v;
-        });
-    if (!route) return {};
-    const auto timed = scheduleFixedRoute(*map, model, t, anchor, route.stations, r.request.robot,
-                                          r.request.priority, occupancy.get());
-    return timed ? timed.itinerary : timing::Itinerary{};
   }
 
   /// An open-ended hold at the robot's position: it stays where it is.
