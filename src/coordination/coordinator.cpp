@@ -104,6 +104,10 @@ std::string fmt(Time t) {
 
 // ---------------------------------------------------------------- state ----
 
+/// How often one robot may be made to stand, sending others around it, in
+/// one coordinate() or event call.
+constexpr int kHoldsPerCall = 3;
+
 struct RobotRecord {
   Request request;
   int priority = 1;  // effective: 0 while faulted
@@ -483,8 +487,9 @@ struct Coordinator::State {
 
   void processQueue(std::map<Rank, Work>& queue, Time t, std::vector<Decision>* decisions,
                     EventResult* result, std::map<RobotId, Strategy>* strategies, bool initial) {
-    std::set<RobotId> held_now;
+    std::map<RobotId, int> held_now;  // holds per robot in this call
     std::set<RobotId> braked;
+    std::set<RobotId> pinned;  // planned before everyone in their way, at most once each
     while (!queue.empty()) {
       const auto it = queue.begin();
       const RobotId id = it->first.second;
@@ -563,7 +568,7 @@ struct Coordinator::State {
       // against the robots above it (and what nobody can change any more), and
       // the lower robots in its way re-coordinate after it.
       if (!initial) {
-        if (auto higher = decideAgainstHigher(r, p.anchor, route, work, why, t, queue)) {
+        if (auto higher = decideAgainstHigher(r, p.anchor, route, work, why, t, queue, pinned)) {
           auto [d2, chosen2] = std::move(*higher);
           r.itinerary = chosen2;
           r.status = RobotStatus::Planned;
@@ -585,6 +590,34 @@ struct Coordinator::State {
           continue;
         }
       }
+      // Not even the robots above it leave it a way (typically: on a single
+      // lane, they come through where it stands before it can get out). It is
+      // planned before everyone in its way, once per event: a plan that moves
+      // on frees the lane in finite time, where standing for good would cut
+      // the lane and send everyone behind it on detours or into holds too.
+      if (!initial && pinned.insert(id).second) {
+        if (auto first = decideBeforeOthers(r, p.anchor, route, work, why, t, queue, pinned)) {
+          auto [d3, chosen3] = std::move(*first);
+          r.itinerary = chosen3;
+          r.status = RobotStatus::Planned;
+          r.strategy = d3.chosen;
+          r.intended_route = chosen3.route();
+          table.reserve(r.itinerary);
+          if (decisions) decisions->push_back(d3);
+          if (result) {
+            RobotChange change;
+            change.robot = id;
+            change.what = was_held ? RobotChange::What::Resumed : RobotChange::What::Replanned;
+            change.why = why + " (no way out around the robots above it: planned before the robots in its way)";
+            change.strategy = d3.chosen;
+            change.arrival_before = arrival_before;
+            change.arrival_after = r.itinerary.arrival;
+            change.decision = d3;
+            upsertChange(*result, change);
+          }
+          continue;
+        }
+      }
       // Fallback: no feasible plan. It stands where it is (planned before the
       // robots that block it), and those are re-coordinated around it.
       if (decisions) decisions->push_back(decision);
@@ -600,11 +633,12 @@ struct Coordinator::State {
   /// decide(): it touches every lower robot's reservations.
   std::optional<std::pair<Decision, timing::Itinerary>> decideAgainstHigher(
       const RobotRecord& r, const Anchor& anchor, const std::vector<StationIndex>& route,
-      const Work& work, const std::string& why, Time t, std::map<Rank, Work>& queue) {
+      const Work& work, const std::string& why, Time t, std::map<Rank, Work>& queue,
+      const std::set<RobotId>& pinned) {
     reservation::ReservationTable higher = table;
     const Rank mine = rank(r);
     for (const auto& [id, o] : robots) {
-      if (id == r.request.robot || o.fixed() || o.status == RobotStatus::Held) continue;
+      if (id == r.request.robot || o.fixed() || o.status == RobotStatus::Held || pinned.count(id)) continue;
       if (rank(o) < mine || queue.count(rank(o))) continue;
       higher.release(id);
       higher.reserve(committed(o, t));
@@ -612,6 +646,38 @@ struct Coordinator::State {
     auto [decision, chosen] = decide(r, anchor, route, r.itinerary,
                                      work.has_trigger ? work.trigger : Conflict{}, why, true, &higher);
     if (decision.chosen == Strategy::Hold) return std::nullopt;
+    queueRobotsInTheWay(r, chosen, t, queue, ", which has the higher priority and no other way");
+    return std::make_pair(decision, chosen);
+  }
+
+  /// The last resort before a hold: the coordination rule against what no
+  /// one can change any more (everyone's fixed part, closures, held and
+  /// pinned robots); every robot whose plan meets the result, whatever its
+  /// priority, is queued to plan around it. The caller pins the robot: those
+  /// robots then keep it in their table, so it is not pushed out again.
+  std::optional<std::pair<Decision, timing::Itinerary>> decideBeforeOthers(
+      const RobotRecord& r, const Anchor& anchor, const std::vector<StationIndex>& route,
+      const Work& work, const std::string& why, Time t, std::map<Rank, Work>& queue,
+      const std::set<RobotId>& pinned) {
+    reservation::ReservationTable fixed_only(*map, kinematics);
+    for (const auto& closure : table.closures()) fixed_only.addClosure(closure);
+    for (const auto& [id, o] : robots) {
+      if (id == r.request.robot) continue;
+      for (const auto& piece : o.pieces) fixed_only.reserve(piece);
+      const bool keeps = o.fixed() || o.status == RobotStatus::Held || pinned.count(id) > 0;
+      fixed_only.reserve(keeps ? o.itinerary : committed(o, t));
+    }
+    auto [decision, chosen] = decide(r, anchor, route, r.itinerary,
+                                     work.has_trigger ? work.trigger : Conflict{}, why, true, &fixed_only);
+    if (decision.chosen == Strategy::Hold) return std::nullopt;
+    queueRobotsInTheWay(r, chosen, t, queue, ", which has no way out around them");
+    return std::make_pair(decision, chosen);
+  }
+
+  /// Queues the robots (not fixed, held or queued already) whose plans meet
+  /// `plan`: their plans leave the table, their fixed parts stay.
+  void queueRobotsInTheWay(const RobotRecord& r, const timing::Itinerary& chosen, Time t,
+                           std::map<Rank, Work>& queue, const char* because) {
     for (const Conflict& c : detector.conflictsWith(chosen, table)) {
       for (std::size_t i = 1; i < c.robots.size(); ++i) {
         const auto found = robots.find(c.robots[i]);
@@ -621,13 +687,12 @@ struct Coordinator::State {
         table.reserve(committed(found->second, t));
         Work w;
         w.why = describeConflict(found->first, c) + " with robot " + std::to_string(r.request.robot) +
-                ", which has the higher priority and no other way";
+                because;
         w.trigger = c;
         w.has_trigger = true;
         queue.emplace(rank(found->second), w);
       }
     }
-    return std::make_pair(decision, chosen);
   }
 
   /// The fallback of processQueue(): the robot stands at its anchor for good;
@@ -635,9 +700,13 @@ struct Coordinator::State {
   /// robot and call: what bounds the number of re-coordinations).
   void holdRobot(RobotRecord& r, const Anchor& anchor, Time t, bool initial,
                  std::map<Rank, Work>& queue, const std::string& why, const Decision& decision,
-                 EventResult* result, std::set<RobotId>& held_now, Time arrival_before) {
+                 EventResult* result, std::map<RobotId, int>& held_now, Time arrival_before) {
     const RobotId id = r.request.robot;
-    const bool first_hold = held_now.insert(id).second;
+    // A robot made to stand again in the same call (its first hold met by a
+    // later one) still sends the robots in its way around it, up to a few
+    // times: what bounds the number of re-coordinations. Past that its stand
+    // is reported in conflicts_after, never hidden.
+    const bool first_hold = ++held_now[id] <= kHoldsPerCall;
     r.status = RobotStatus::Held;
     r.strategy = Strategy::Hold;
     if (r.intended_route.empty()) r.intended_route = r.itinerary.route();
@@ -720,6 +789,12 @@ struct Coordinator::State {
     std::vector<StationIndex> candidates;
     std::vector<char> seen(map->stationCount(), 0);
     seen[anchor.station] = 1;
+    // Another robot's goal is no place to wait for good: taking it cuts that
+    // robot off, which would then have to stand too (a cascade of holds).
+    std::vector<char> claimed(map->stationCount(), 0);
+    for (const auto& [id, o] : robots) {
+      if (id != r.request.robot && !o.fixed()) claimed[o.request.goal] = 1;
+    }
     for (std::size_t head = 0; head < order.size() && order.size() < scan_limit &&
                                candidates.size() < wanted; ++head) {
       for (const auto& next : map->neighbours(order[head])) {
@@ -727,6 +802,7 @@ struct Coordinator::State {
         seen[next.station] = 1;
         if (table.permanentHold(next.station)) continue;
         order.push_back(next.station);
+        if (claimed[next.station]) continue;
         if (!spurs_only || map->neighbours(next.station).size() == 1) candidates.push_back(next.station);
       }
     }
@@ -832,7 +908,7 @@ struct Coordinator::State {
   /// track it stops (the segment is closed behind it until it is through) and
   /// drives into the next station once that is free, then plans from there.
   void brake(RobotRecord& r, Time t, std::map<Rank, Work>& queue, EventResult* result,
-             std::set<RobotId>& held_now, const std::string& why) {
+             std::map<RobotId, int>& held_now, const std::string& why) {
     const RobotId id = r.request.robot;
     const Time arrival_before = r.itinerary.arrival;
     const auto& visits = r.itinerary.visits;

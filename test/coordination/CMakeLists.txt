@@ -4,6 +4,7 @@ rail_planner_add_test(coordination_test SOURCES
   coordinator_test.cpp
   scenario_test.cpp
   events_test.cpp
+  fab_faults_test.cpp
   spacetime_svg_test.cpp)
 
 # The main job end to end: `rail_planner plan` on each shipped scenario.

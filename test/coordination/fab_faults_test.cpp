@@ -1,0 +1,129 @@
+// Faults on the fab layout (../shared/data/fab/fab_small.map): an interbay
+// loop with bay loops and load-port spurs, every segment a two-way single lane.
+// There a robot pushed off its plan often has no way out around the robots
+// above it (they come through where it stands); it must then be planned before
+// the robots in its way rather than stand for good, which would cut the lane.
+// After every event: conflict-free by the validator, robots not reported as
+// changed keep their itineraries bit for bit.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <random>
+#include <set>
+
+#include "rail_planner/coordination/coordinator.hpp"
+#include "rail_planner/track/moving_ai_loader.hpp"
+#include "rail_planner/validation/validator.hpp"
+#include "test_helpers.hpp"
+
+namespace rail_planner::coordination {
+namespace {
+
+using common::RobotId;
+using common::StationIndex;
+
+/// 1 m cells: L_a 0.4 m, L_n 0.5 m (the fab benchmarks' kinematics).
+track::Kinematics fabKinematics() {
+  track::Kinematics k;
+  k.straight_speed_mps = 1.0;
+  k.turn_speed_mps = 0.5;
+  k.station_zone_m = 0.5;
+  k.robot_length_m = 0.4;
+  k.max_robots_per_segment = 4;
+  k.turn_angle_deg = 30.0;
+  return k;
+}
+
+/// Requests between distinct load ports (the spur cells), one released per second.
+std::vector<Request> portRequests(std::mt19937& rng, const track::TrackMap& map, std::size_t robots) {
+  std::vector<StationIndex> ports;
+  for (StationIndex s = 0; s < map.stationCount(); ++s) {
+    if (map.neighbours(s).size() == 1) ports.push_back(s);
+  }
+  std::shuffle(ports.begin(), ports.end(), rng);
+  std::vector<Request> requests;
+  for (std::size_t i = 0; i < robots && 2 * i + 1 < ports.size(); ++i) {
+    Request r;
+    r.robot = static_cast<RobotId>(i + 1);
+    r.priority = static_cast<int>(i % 5) + 1;
+    r.start = ports[2 * i];
+    r.goal = ports[2 * i + 1];
+    r.release = static_cast<double>(i);
+    requests.push_back(r);
+  }
+  return requests;
+}
+
+std::string validate(const Coordinator& c) {
+  const auto report = validation::validate(c.map(), c.kinematics(), c.itineraries(), c.closures());
+  if (report.ok()) return "";
+  return report.summary() + ": " + report.violations[0].describe(c.map());
+}
+
+TEST(CoordinatorFabFaultsTest, FaultsAndClearsOnSingleLaneBaysStayConflictFree) {
+  RAIL_PLANNER_REQUIRE_SHARED(path, "fab/fab_small.map");
+  const auto grid = track::loadMovingAiMap(path, 1.0);
+  const auto& map = grid.track;
+  std::mt19937 rng(20261212);
+  std::size_t events = 0;
+  std::size_t replanned = 0;
+  std::size_t planned_first = 0;
+  std::size_t held = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    Coordinator c(map, fabKinematics());
+    const auto report = c.coordinate(portRequests(rng, map, 40));
+    ASSERT_TRUE(report.conflicts_after.empty()) << "trial " << trial;
+    ASSERT_EQ(validate(c), "") << "trial " << trial;
+    double now = 10.0;
+    for (int step = 0; step < 8; ++step) {
+      now += std::uniform_real_distribution<double>(5.0, 30.0)(rng);
+      std::vector<RobotId> underway;
+      std::vector<RobotId> faulted;
+      for (const RobotId id : c.robots()) {
+        const auto& it = c.itinerary(id);
+        if (c.status(id) == RobotStatus::Faulted) faulted.push_back(id);
+        if (c.status(id) == RobotStatus::Planned && it.visits.front().t_out < now && it.arrival > now) {
+          underway.push_back(id);
+        }
+      }
+      std::map<RobotId, timing::Itinerary> before;
+      for (const RobotId id : c.robots()) before[id] = c.itinerary(id);
+      const bool clear = !faulted.empty() && (underway.empty() || step % 3 == 2);
+      if (!clear && underway.empty()) continue;
+      const RobotId robot = clear ? faulted.front()
+                                  : underway[std::uniform_int_distribution<std::size_t>(0, underway.size() - 1)(rng)];
+      const auto result = clear ? c.faultCleared(robot, now) : c.robotFault(robot, now);
+      ++events;
+      std::string where = "trial " + std::to_string(trial) + " step " + std::to_string(step) +
+                          (clear ? " clear " : " fault ") + std::to_string(robot);
+      ASSERT_TRUE(result.conflicts_after.empty()) << where;
+      ASSERT_EQ(validate(c), "") << where;
+      std::set<RobotId> changed;
+      for (const auto& change : result.changes) {
+        changed.insert(change.robot);
+        if (change.decision) ++replanned;
+        if (change.what == RobotChange::What::Held) ++held;
+        if (change.why.find("planned before the robots in its way") != std::string::npos) ++planned_first;
+      }
+      for (const auto& [id, it] : before) {
+        if (changed.count(id)) continue;
+        const auto& now_it = c.itinerary(id);
+        ASSERT_EQ(now_it.visits.size(), it.visits.size()) << where << ": robot " << id << " changed unreported";
+        for (std::size_t i = 0; i < it.visits.size(); ++i) {
+          ASSERT_EQ(now_it.visits[i].station, it.visits[i].station) << where << ": robot " << id;
+          ASSERT_EQ(now_it.visits[i].t_in, it.visits[i].t_in) << where << ": robot " << id;
+          ASSERT_EQ(now_it.visits[i].t_out, it.visits[i].t_out) << where << ": robot " << id;
+        }
+      }
+    }
+  }
+  std::cout << "[ fab faults ] " << events << " events, " << replanned << " robots re-coordinated, "
+            << planned_first << " planned before the robots in their way, " << held << " made to stand\n";
+  EXPECT_GT(events, 60u);
+  EXPECT_GT(replanned, 0u);
+  EXPECT_GT(planned_first, 0u);  // the fallback this layout needs was exercised
+}
+
+}  // namespace
+}  // namespace rail_planner::coordination
