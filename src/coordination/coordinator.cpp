@@ -489,7 +489,6 @@ struct Coordinator::State {
                     EventResult* result, std::map<RobotId, Strategy>* strategies, bool initial) {
     std::map<RobotId, int> held_now;  // holds per robot in this call
     std::set<RobotId> braked;
-    std::set<RobotId> pinned;  // planned before everyone in their way, at most once each
     while (!queue.empty()) {
       const auto it = queue.begin();
       const RobotId id = it->first.second;
@@ -568,7 +567,7 @@ struct Coordinator::State {
       // against the robots above it (and what nobody can change any more), and
       // the lower robots in its way re-coordinate after it.
       if (!initial) {
-        if (auto higher = decideAgainstHigher(r, p.anchor, route, work, why, t, queue, pinned)) {
+        if (auto higher = decideAgainstHigher(r, p.anchor, route, work, why, t, queue)) {
           auto [d2, chosen2] = std::move(*higher);
           r.itinerary = chosen2;
           r.status = RobotStatus::Planned;
@@ -590,34 +589,6 @@ struct Coordinator::State {
           continue;
         }
       }
-      // Not even the robots above it leave it a way (typically: on a single
-      // lane, they come through where it stands before it can get out). It is
-      // planned before everyone in its way, once per event: a plan that moves
-      // on frees the lane in finite time, where standing for good would cut
-      // the lane and send everyone behind it on detours or into holds too.
-      if (!initial && pinned.insert(id).second) {
-        if (auto first = decideBeforeOthers(r, p.anchor, route, work, why, t, queue, pinned)) {
-          auto [d3, chosen3] = std::move(*first);
-          r.itinerary = chosen3;
-          r.status = RobotStatus::Planned;
-          r.strategy = d3.chosen;
-          r.intended_route = chosen3.route();
-          table.reserve(r.itinerary);
-          if (decisions) decisions->push_back(d3);
-          if (result) {
-            RobotChange change;
-            change.robot = id;
-            change.what = was_held ? RobotChange::What::Resumed : RobotChange::What::Replanned;
-            change.why = why + " (no way out around the robots above it: planned before the robots in its way)";
-            change.strategy = d3.chosen;
-            change.arrival_before = arrival_before;
-            change.arrival_after = r.itinerary.arrival;
-            change.decision = d3;
-            upsertChange(*result, change);
-          }
-          continue;
-        }
-      }
       // Fallback: no feasible plan. It stands where it is (planned before the
       // robots that block it), and those are re-coordinated around it.
       if (decisions) decisions->push_back(decision);
@@ -633,12 +604,11 @@ struct Coordinator::State {
   /// decide(): it touches every lower robot's reservations.
   std::optional<std::pair<Decision, timing::Itinerary>> decideAgainstHigher(
       const RobotRecord& r, const Anchor& anchor, const std::vector<StationIndex>& route,
-      const Work& work, const std::string& why, Time t, std::map<Rank, Work>& queue,
-      const std::set<RobotId>& pinned) {
+      const Work& work, const std::string& why, Time t, std::map<Rank, Work>& queue) {
     reservation::ReservationTable higher = table;
     const Rank mine = rank(r);
     for (const auto& [id, o] : robots) {
-      if (id == r.request.robot || o.fixed() || o.status == RobotStatus::Held || pinned.count(id)) continue;
+      if (id == r.request.robot || o.fixed() || o.status == RobotStatus::Held) continue;
       if (rank(o) < mine || queue.count(rank(o))) continue;
       higher.release(id);
       higher.reserve(committed(o, t));
@@ -647,30 +617,6 @@ struct Coordinator::State {
                                      work.has_trigger ? work.trigger : Conflict{}, why, true, &higher);
     if (decision.chosen == Strategy::Hold) return std::nullopt;
     queueRobotsInTheWay(r, chosen, t, queue, ", which has the higher priority and no other way");
-    return std::make_pair(decision, chosen);
-  }
-
-  /// The last resort before a hold: the coordination rule against what no
-  /// one can change any more (everyone's fixed part, closures, held and
-  /// pinned robots); every robot whose plan meets the result, whatever its
-  /// priority, is queued to plan around it. The caller pins the robot: those
-  /// robots then keep it in their table, so it is not pushed out again.
-  std::optional<std::pair<Decision, timing::Itinerary>> decideBeforeOthers(
-      const RobotRecord& r, const Anchor& anchor, const std::vector<StationIndex>& route,
-      const Work& work, const std::string& why, Time t, std::map<Rank, Work>& queue,
-      const std::set<RobotId>& pinned) {
-    reservation::ReservationTable fixed_only(*map, kinematics);
-    for (const auto& closure : table.closures()) fixed_only.addClosure(closure);
-    for (const auto& [id, o] : robots) {
-      if (id == r.request.robot) continue;
-      for (const auto& piece : o.pieces) fixed_only.reserve(piece);
-      const bool keeps = o.fixed() || o.status == RobotStatus::Held || pinned.count(id) > 0;
-      fixed_only.reserve(keeps ? o.itinerary : committed(o, t));
-    }
-    auto [decision, chosen] = decide(r, anchor, route, r.itinerary,
-                                     work.has_trigger ? work.trigger : Conflict{}, why, true, &fixed_only);
-    if (decision.chosen == Strategy::Hold) return std::nullopt;
-    queueRobotsInTheWay(r, chosen, t, queue, ", which has no way out around them");
     return std::make_pair(decision, chosen);
   }
 

@@ -1,9 +1,8 @@
 // Faults on the fab layout (../shared/data/fab/fab_small.map): an interbay
 // loop with bay loops and load-port spurs, every segment a two-way single lane.
 // There a robot pushed off its plan often has no way out around the robots
-// above it (they come through where it stands); it must then be planned before
-// the robots in its way rather than stand for good, which would cut the lane.
-// After every event: conflict-free by the validator, robots not reported as
+// above it (they come through where it stands) and must stand, sending others
+// around it, sometimes more than once per event. After every event: conflict-free by the validator, robots not reported as
 // changed keep their itineraries bit for bit.
 #include <gtest/gtest.h>
 
@@ -68,11 +67,10 @@ TEST(CoordinatorFabFaultsTest, FaultsAndClearsOnSingleLaneBaysStayConflictFree) 
   std::mt19937 rng(20261212);
   std::size_t events = 0;
   std::size_t replanned = 0;
-  std::size_t planned_first = 0;
   std::size_t held = 0;
-  for (int trial = 0; trial < 12; ++trial) {
+  for (int trial = 0; trial < 20; ++trial) {
     Coordinator c(map, fabKinematics());
-    const auto report = c.coordinate(portRequests(rng, map, 40));
+    const auto report = c.coordinate(portRequests(rng, map, 80));
     ASSERT_TRUE(report.conflicts_after.empty()) << "trial " << trial;
     ASSERT_EQ(validate(c), "") << "trial " << trial;
     double now = 10.0;
@@ -104,7 +102,6 @@ TEST(CoordinatorFabFaultsTest, FaultsAndClearsOnSingleLaneBaysStayConflictFree) 
         changed.insert(change.robot);
         if (change.decision) ++replanned;
         if (change.what == RobotChange::What::Held) ++held;
-        if (change.why.find("planned before the robots in its way") != std::string::npos) ++planned_first;
       }
       for (const auto& [id, it] : before) {
         if (changed.count(id)) continue;
@@ -119,10 +116,10 @@ TEST(CoordinatorFabFaultsTest, FaultsAndClearsOnSingleLaneBaysStayConflictFree) 
     }
   }
   std::cout << "[ fab faults ] " << events << " events, " << replanned << " robots re-coordinated, "
-            << planned_first << " planned before the robots in their way, " << held << " made to stand\n";
+            << held << " made to stand\n";
   EXPECT_GT(events, 60u);
   EXPECT_GT(replanned, 0u);
-  EXPECT_GT(planned_first, 0u);  // the fallback this layout needs was exercised
+  EXPECT_GT(held, 0u);  // the fallback this layout needs was exercised
 }
 
 }  // namespace

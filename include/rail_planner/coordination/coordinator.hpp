@@ -205,14 +205,7 @@ struct CoordinatorOptions {
  * other robot is touched: unaffected itineraries stay bit for bit. When no plan
  * fits around everyone, the robot plans against the robots above it only (the
  * rule proper) and the lower robots in its way are queued after it; the queue
- * is processed in rank order, so each robot is taken once per wave. When not
- * even the robots above it leave it a way (on a single lane they come through
- * where it stands before it can get out), it is planned against what nobody
- * can change any more (fixed parts, closures, standing robots) and everyone in
- * its way is queued, whatever their priority: once per robot and event (it is
- * then "pinned": robots above it keep it in their table). Only when that fails
- * too does it stand for good, which on a single lane would cut the track for
- * everyone behind it.
+ * is processed in rank order, so each robot is taken once per wave.
  *
  * What cannot change is never planned through: a robot whose fixed part meets
  * a fault's closure stops there too (Stranded, resumes with the fault); one
@@ -223,8 +216,8 @@ struct CoordinatorOptions {
  * split in two pieces, see itineraries()). A robot that must stand but would
  * trap one of those goes to the nearest station where it can stand instead.
  * Termination as above: each affected robot once per wave, a new wave only
- * after a pin or a hold; at most one pin and three holds that queue others per
- * robot per event (a further hold is reserved as it is and reported in
+ * after a hold; at most three holds that queue others per robot per event (a
+ * further hold is reserved as it is and reported in
  * EventResult::conflicts_after, never hidden).
  *
  * Copying a Coordinator snapshots its state (the planner is shared).
