@@ -151,15 +151,16 @@ void BM_Late(benchmark::State& state) { recoordinate(state, Event::Late); }
 void BM_Fault(benchmark::State& state) { recoordinate(state, Event::Fault); }
 
 // Args: robots, release spacing in ms (1000: stream, 0: burst). 100 events
-// per setting (a 1,000-robot event can re-coordinate hundreds of robots).
-BENCHMARK(BM_Late)
-    ->ArgNames({"robots", "spacing_ms"})
-    ->Args({100, 1000})->Args({1000, 1000})->Args({100, 0})->Args({1000, 0})
-    ->Iterations(100)->UseManualTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Fault)
-    ->ArgNames({"robots", "spacing_ms"})
-    ->Args({100, 1000})->Args({1000, 1000})->Args({100, 0})->Args({1000, 0})
-    ->Iterations(100)->UseManualTime()->Unit(benchmark::kMillisecond);
+// per 100-robot setting, 20 per 1,000-robot one (an event there can
+// re-coordinate hundreds of robots for tens of seconds; with 20 events the
+// p99 is close to the worst).
+#define RAIL_PLANNER_EVENT_BENCH(name)                                                        \
+  BENCHMARK(name)->ArgNames({"robots", "spacing_ms"})->Args({100, 1000})->Args({100, 0})      \
+      ->Iterations(100)->UseManualTime()->Unit(benchmark::kMillisecond);                     \
+  BENCHMARK(name)->ArgNames({"robots", "spacing_ms"})->Args({1000, 1000})                    \
+      ->Iterations(20)->UseManualTime()->Unit(benchmark::kMillisecond)
+RAIL_PLANNER_EVENT_BENCH(BM_Late);
+RAIL_PLANNER_EVENT_BENCH(BM_Fault);
 
 }  // namespace
 
