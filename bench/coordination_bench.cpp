@@ -1,6 +1,6 @@
 // Re-coordination time after one event in a coordinated fleet on the
 // 20,000-station fab network (../shared/data/fab/fab20k.map, 1 m cells,
-// L_a 0.4 m, L_n 0.5 m, v_s 1 m/s, v_g 0.5 m/s):
+// L_a 0.4 m, L_n 0.5 m, v_s 1 m/s, v_g 0.5 m/s: the track::Kinematics defaults):
 //  * BM_Late:  a robot underway is late by 20 s at the next station ahead;
 //  * BM_Fault: a robot underway breaks down where it is (its station or
 //    segment closed), everyone crossing it re-coordinated.
@@ -30,17 +30,6 @@ namespace {
 
 using namespace rail_planner;
 using Clock = std::chrono::steady_clock;
-
-track::Kinematics railKinematics() {
-  track::Kinematics k;
-  k.straight_speed_mps = 1.0;
-  k.turn_speed_mps = 0.5;
-  k.station_zone_m = 0.5;
-  k.robot_length_m = 0.4;
-  k.max_robots_per_segment = 4;
-  k.turn_angle_deg = 30.0;
-  return k;
-}
 
 struct Fleet {
   track::MovingAiMap grid;
@@ -75,7 +64,7 @@ const Fleet* fleet(std::size_t robots, double spacing_s) {
     r.release = spacing_s * static_cast<double>(i);
     requests.push_back(r);
   }
-  f->coordinator = std::make_unique<coordination::Coordinator>(map, railKinematics());
+  f->coordinator = std::make_unique<coordination::Coordinator>(map, track::Kinematics{});
   const auto t0 = Clock::now();
   const auto report = f->coordinator->coordinate(requests);
   f->coordinate_s = std::chrono::duration<double>(Clock::now() - t0).count();

@@ -3,7 +3,7 @@
 // * BM_SingleRobot: one robot's plan against the reservations of 0, 100 and
 //   1,000 other robots (a fleet planned beforehand with random starts and
 //   goals: load ports on fab20k, any cell on den520d) on fab20k and den520d, with rail kinematics (1 m cells, v_s 1 m/s,
-//   v_g 0.5 m/s, L_n 0.5 m, L_a 0.4 m, turns above 30°). The classic Dijkstra
+//   v_g 0.5 m/s, L_n 0.5 m, L_a 0.4 m, turns above 30°: the track::Kinematics defaults). The classic Dijkstra
 //   (routing::ClassicDijkstra::fastest, Boost.Graph, same graph, same queries)
 //   is timed in the same run; the counter `ratio` = planner time / classic
 //   time per query is the figure (goal <= 1). `warm` keeps the goal tables
@@ -40,17 +40,6 @@ namespace {
 
 using namespace rail_planner;
 using Clock = std::chrono::steady_clock;
-
-track::Kinematics railKinematics() {
-  track::Kinematics k;
-  k.straight_speed_mps = 1.0;
-  k.turn_speed_mps = 0.5;
-  k.station_zone_m = 0.5;
-  k.robot_length_m = 0.4;
-  k.max_robots_per_segment = 4;
-  k.turn_angle_deg = 30.0;
-  return k;
-}
 
 std::string sharedPath(const std::string& relative) {
   return std::string(SHARED_DATA_DIR) + "/" + relative;
@@ -106,7 +95,7 @@ const Scene* scene(const std::string& map_file, std::size_t others, double sprea
     requests.push_back(r);
   }
   s->release = spread_s / 2.0;
-  planning::FleetPlanner planner(planning::TimeWindowPlanner::Configuration(map, railKinematics()));
+  planning::FleetPlanner planner(planning::TimeWindowPlanner::Configuration(map, track::Kinematics{}));
   planning::FleetOptions options;
   options.time_limit_s = 600.0;
   s->fleet = std::make_unique<planning::FleetPlan>(planner.plan(requests, options));
@@ -135,7 +124,7 @@ void singleRobot(benchmark::State& state, const std::string& map_file, bool warm
     return;
   }
   const auto& map = s->grid.track;
-  const auto kinematics = railKinematics();
+  const auto kinematics = track::Kinematics{};
   planning::TimeWindowPlanner planner(
       planning::TimeWindowPlanner::Configuration(map, kinematics, {}, heuristic));
   const routing::ClassicDijkstra classic(map, kinematics);
@@ -248,7 +237,7 @@ void BM_Fleet_Fab20k(benchmark::State& state) {
     r.goal = stations[2 * i + 1];
     requests.push_back(r);
   }
-  const auto kinematics = railKinematics();
+  const auto kinematics = track::Kinematics{};
   std::size_t succeeded = 0;
   std::size_t expansions = 0;
   double sum_of_arrivals = 0.0;

@@ -543,24 +543,8 @@ struct Coordinator::State {
       auto [decision, chosen] = decide(r, p.anchor, route, r.itinerary,
                                        work.has_trigger ? work.trigger : trigger, why);
       if (decision.chosen != Strategy::Hold) {
-        r.itinerary = chosen;
-        r.status = RobotStatus::Planned;
-        r.strategy = decision.chosen;
-        r.intended_route = chosen.route();
-        table.reserve(r.itinerary);
-        if (decisions) decisions->push_back(decision);
         if (strategies) (*strategies)[id] = decision.chosen;
-        if (result) {
-          RobotChange change;
-          change.robot = id;
-          change.what = was_held ? RobotChange::What::Resumed : RobotChange::What::Replanned;
-          change.why = why;
-          change.strategy = decision.chosen;
-          change.arrival_before = arrival_before;
-          change.arrival_after = r.itinerary.arrival;
-          change.decision = decision;
-          upsertChange(*result, change);
-        }
+        adopt(r, decision, chosen, was_held, arrival_before, why, decisions, result);
         continue;
       }
       // No plan fits around everyone: the priority rule proper, the robot plans
@@ -568,24 +552,8 @@ struct Coordinator::State {
       // the lower robots in its way re-coordinate after it.
       if (!initial) {
         if (auto higher = decideAgainstHigher(r, p.anchor, route, work, why, t, queue)) {
-          auto [d2, chosen2] = std::move(*higher);
-          r.itinerary = chosen2;
-          r.status = RobotStatus::Planned;
-          r.strategy = d2.chosen;
-          r.intended_route = chosen2.route();
-          table.reserve(r.itinerary);
-          if (decisions) decisions->push_back(d2);
-          if (result) {
-            RobotChange change;
-            change.robot = id;
-            change.what = was_held ? RobotChange::What::Resumed : RobotChange::What::Replanned;
-            change.why = why + " (planned before the lower robots in its way)";
-            change.strategy = d2.chosen;
-            change.arrival_before = arrival_before;
-            change.arrival_after = r.itinerary.arrival;
-            change.decision = d2;
-            upsertChange(*result, change);
-          }
+          adopt(r, higher->first, higher->second, was_held, arrival_before,
+                why + " (planned before the lower robots in its way)", decisions, result);
           continue;
         }
       }
@@ -595,6 +563,29 @@ struct Coordinator::State {
       if (strategies) (*strategies)[id] = Strategy::Hold;
       holdRobot(r, p.anchor, t, initial, queue, why, decision, result, held_now, arrival_before);
     }
+  }
+
+  /// The robot takes the plan a decision chose: into its record and the
+  /// table, the decision and the change recorded (when asked for).
+  void adopt(RobotRecord& r, const Decision& decision, const timing::Itinerary& chosen,
+             bool was_held, Time arrival_before, const std::string& why,
+             std::vector<Decision>* decisions, EventResult* result) {
+    r.itinerary = chosen;
+    r.status = RobotStatus::Planned;
+    r.strategy = decision.chosen;
+    r.intended_route = chosen.route();
+    table.reserve(r.itinerary);
+    if (decisions) decisions->push_back(decision);
+    if (!result) return;
+    RobotChange change;
+    change.robot = r.request.robot;
+    change.what = was_held ? RobotChange::What::Resumed : RobotChange::What::Replanned;
+    change.why = why;
+    change.strategy = decision.chosen;
+    change.arrival_before = arrival_before;
+    change.arrival_after = r.itinerary.arrival;
+    change.decision = decision;
+    upsertChange(*result, change);
   }
 
   /// The coordination rule against the robots ranked above `r` only: a copy of
@@ -616,14 +607,6 @@ struct Coordinator::State {
     auto [decision, chosen] = decide(r, anchor, route, r.itinerary,
                                      work.has_trigger ? work.trigger : Conflict{}, why, true, &higher);
     if (decision.chosen == Strategy::Hold) return std::nullopt;
-    queueRobotsInTheWay(r, chosen, t, queue, ", which has the higher priority and no other way");
-    return std::make_pair(decision, chosen);
-  }
-
-  /// Queues the robots (not fixed, held or queued already) whose plans meet
-  /// `plan`: their plans leave the table, their fixed parts stay.
-  void queueRobotsInTheWay(const RobotRecord& r, const timing::Itinerary& chosen, Time t,
-                           std::map<Rank, Work>& queue, const char* because) {
     for (const Conflict& c : detector.conflictsWith(chosen, table)) {
       for (std::size_t i = 1; i < c.robots.size(); ++i) {
         const auto found = robots.find(c.robots[i]);
@@ -633,12 +616,13 @@ struct Coordinator::State {
         table.reserve(committed(found->second, t));
         Work w;
         w.why = describeConflict(found->first, c) + " with robot " + std::to_string(r.request.robot) +
-                because;
+                ", which has the higher priority and no other way";
         w.trigger = c;
         w.has_trigger = true;
         queue.emplace(rank(found->second), w);
       }
     }
+    return std::make_pair(decision, chosen);
   }
 
   /// The fallback of processQueue(): the robot stands at its anchor for good;
@@ -1156,23 +1140,7 @@ struct Coordinator::State {
       table.reserve(r.itinerary);
       return;
     }
-    const Time arrival_before = r.itinerary.arrival;
-    r.itinerary = chosen;
-    r.status = RobotStatus::Planned;
-    r.strategy = decision.chosen;
-    r.intended_route = chosen.route();
-    table.reserve(r.itinerary);
-    if (result) {
-      RobotChange change;
-      change.robot = r.request.robot;
-      change.what = RobotChange::What::Resumed;
-      change.why = decision.why;
-      change.strategy = decision.chosen;
-      change.arrival_before = arrival_before;
-      change.arrival_after = r.itinerary.arrival;
-      change.decision = decision;
-      upsertChange(*result, change);
-    }
+    adopt(r, decision, chosen, /*was_held=*/true, r.itinerary.arrival, decision.why, nullptr, result);
   }
 
   /// conflicts_after: the changed robots against the table (cheap), or the

@@ -2,8 +2,10 @@
 // loop with bay loops and load-port spurs, every segment a two-way single lane.
 // There a robot pushed off its plan often has no way out around the robots
 // above it (they come through where it stands) and must stand, sending others
-// around it, sometimes more than once per event. After every event: conflict-free by the validator, robots not reported as
-// changed keep their itineraries bit for bit.
+// around it, sometimes more than once per event. After every event:
+// conflict-free by the validator, robots not reported as changed keep their
+// itineraries bit for bit. Kinematics: the track::Kinematics defaults (1 m
+// cells fit L_a 0.4 m + L_n 0.5 m), as in the fab benchmarks.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -21,18 +23,6 @@ namespace {
 
 using common::RobotId;
 using common::StationIndex;
-
-/// 1 m cells: L_a 0.4 m, L_n 0.5 m (the fab benchmarks' kinematics).
-track::Kinematics fabKinematics() {
-  track::Kinematics k;
-  k.straight_speed_mps = 1.0;
-  k.turn_speed_mps = 0.5;
-  k.station_zone_m = 0.5;
-  k.robot_length_m = 0.4;
-  k.max_robots_per_segment = 4;
-  k.turn_angle_deg = 30.0;
-  return k;
-}
 
 /// Requests between distinct load ports (the spur cells), one released per second.
 std::vector<Request> portRequests(std::mt19937& rng, const track::TrackMap& map, std::size_t robots) {
@@ -69,7 +59,7 @@ TEST(CoordinatorFabFaultsTest, FaultsAndClearsOnSingleLaneBaysStayConflictFree) 
   std::size_t replanned = 0;
   std::size_t held = 0;
   for (int trial = 0; trial < 20; ++trial) {
-    Coordinator c(map, fabKinematics());
+    Coordinator c(map, track::Kinematics{});
     const auto report = c.coordinate(portRequests(rng, map, 80));
     ASSERT_TRUE(report.conflicts_after.empty()) << "trial " << trial;
     ASSERT_EQ(validate(c), "") << "trial " << trial;

@@ -306,7 +306,9 @@ TEST(TimeWindowPlannerTest, ParkedAndStandingRobotsAreNeverDrivenThrough) {
   const auto q = planner.plan(request(3, 22, 27), table);
   ASSERT_TRUE(q) << q.message;
   for (const auto& visit : q.itinerary.visits) {
-    if (visit.station == 24) EXPECT_LE(visit.t_out, parked.itinerary.visits.back().t_in);
+    if (visit.station == 24) {
+      EXPECT_LE(visit.t_out, parked.itinerary.visits.back().t_in);
+    }
     EXPECT_NE(visit.station, 25u);
   }
   timing::Itinerary standing;

@@ -10,32 +10,15 @@ using common::StationIndex;
 
 ArcBoundCache::ArcBoundCache(const SearchGraph& graph, double t_s, double t_g, double t_e,
                              std::size_t capacity)
-    : graph_(&graph), t_s_(t_s), t_g_(t_g), t_e_(t_e), capacity_(std::max<std::size_t>(1, capacity)) {}
+    : graph_(&graph), t_s_(t_s), t_g_(t_g), t_e_(t_e), bounds_(capacity) {}
 
-void ArcBoundCache::clear() {
-  entries_.clear();
-  index_.clear();
-}
+void ArcBoundCache::clear() { bounds_.clear(); }
 
 const std::vector<double>& ArcBoundCache::get(StationIndex goal) {
   if (goal >= graph_->stationCount()) {
     throw std::out_of_range("[ArcBoundCache::get] goal index out of range");
   }
-  const auto found = index_.find(goal);
-  if (found != index_.end()) {
-    entries_.splice(entries_.begin(), entries_, found->second);
-    return entries_.front().second;
-  }
-  std::vector<double> storage;
-  if (entries_.size() >= capacity_) {
-    storage = std::move(entries_.back().second);
-    index_.erase(entries_.back().first);
-    entries_.pop_back();
-  }
-  build(goal, storage);
-  entries_.emplace_front(goal, std::move(storage));
-  index_.emplace(goal, entries_.begin());
-  return entries_.front().second;
+  return bounds_.get(goal, [this](StationIndex g, std::vector<double>& bound) { build(g, bound); });
 }
 
 double ArcBoundCache::stationBound(const std::vector<double>& bound, StationIndex station,

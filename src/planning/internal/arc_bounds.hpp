@@ -1,11 +1,10 @@
 #pragma once
 
 #include <cstdint>
-#include <list>
-#include <unordered_map>
 #include <vector>
 
 #include "rail_planner/common/types.hpp"
+#include "planning/internal/goal_lru.hpp"
 #include "planning/internal/search_graph.hpp"
 
 namespace rail_planner::planning::internal {
@@ -53,17 +52,14 @@ class ArcBoundCache {
                       common::StationIndex goal) const;
 
   void clear();
-  std::size_t size() const { return entries_.size(); }
+  std::size_t size() const { return bounds_.size(); }
 
  private:
-  using Entry = std::pair<common::StationIndex, std::vector<double>>;
   void build(common::StationIndex goal, std::vector<double>& bound);
 
   const SearchGraph* graph_;
   double t_s_, t_g_, t_e_;
-  std::size_t capacity_;
-  std::list<Entry> entries_;
-  std::unordered_map<common::StationIndex, std::list<Entry>::iterator> index_;
+  GoalLru<std::vector<double>> bounds_;
   struct HeapEntry {
     double key;
     std::uint32_t arc;

@@ -10,7 +10,7 @@ using common::StationIndex;
 
 GoalBoundCache::GoalBoundCache(const SearchGraph& graph, double v_s, double delta,
                                std::size_t capacity)
-    : graph_(&graph), capacity_(std::max<std::size_t>(1, capacity)) {
+    : graph_(&graph), tables_(capacity) {
   arc_bound_.reserve(graph.arcCount());
   for (std::size_t a = 0; a < graph.arcCount(); ++a) {
     arc_bound_.push_back(std::max(0.0, graph.arc_length[a] / v_s + delta));
@@ -23,10 +23,7 @@ GoalBoundCache::GoalBoundCache(const SearchGraph& graph, double v_s, double delt
   queue_.reserve(graph.stationCount());
 }
 
-void GoalBoundCache::clear() {
-  entries_.clear();
-  index_.clear();
-}
+void GoalBoundCache::clear() { tables_.clear(); }
 
 GoalBoundCache::Bounds GoalBoundCache::view(const Table& table) const {
   Bounds bounds;
@@ -43,21 +40,7 @@ GoalBoundCache::Bounds GoalBoundCache::get(StationIndex goal) {
   if (goal >= graph_->stationCount()) {
     throw std::out_of_range("[GoalBoundCache::get] goal index out of range");
   }
-  const auto found = index_.find(goal);
-  if (found != index_.end()) {
-    entries_.splice(entries_.begin(), entries_, found->second);
-    return view(entries_.front().second);
-  }
-  Table storage;
-  if (entries_.size() >= capacity_) {
-    storage = std::move(entries_.back().second);
-    index_.erase(entries_.back().first);
-    entries_.pop_back();
-  }
-  build(goal, storage);
-  entries_.emplace_front(goal, std::move(storage));
-  index_.emplace(goal, entries_.begin());
-  return view(entries_.front().second);
+  return view(tables_.get(goal, [this](StationIndex g, Table& table) { build(g, table); }));
 }
 
 void GoalBoundCache::build(StationIndex goal, Table& table) {

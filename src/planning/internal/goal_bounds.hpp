@@ -1,12 +1,11 @@
 #pragma once
 
 #include <cstdint>
-#include <list>
 #include <memory>
-#include <unordered_map>
 #include <vector>
 
 #include "rail_planner/common/types.hpp"
+#include "planning/internal/goal_lru.hpp"
 #include "planning/internal/search_graph.hpp"
 
 namespace rail_planner::planning::internal {
@@ -52,7 +51,7 @@ class GoalBoundCache {
   Bounds get(common::StationIndex goal);
 
   void clear();
-  std::size_t size() const { return entries_.size(); }
+  std::size_t size() const { return tables_.size(); }
   bool uniform() const { return uniform_; }
 
  private:
@@ -62,7 +61,6 @@ class GoalBoundCache {
     std::vector<double> times;
     std::vector<std::uint32_t> hops;
   };
-  using Entry = std::pair<common::StationIndex, Table>;
   void build(common::StationIndex goal, Table& table);
   Bounds view(const Table& table) const;
 
@@ -70,9 +68,7 @@ class GoalBoundCache {
   std::vector<double> arc_bound_;  // L / v_s + δ, clamped at 0
   bool uniform_ = true;
   double uniform_bound_ = 0.0;
-  std::size_t capacity_;
-  std::list<Entry> entries_;  // most recently used first
-  std::unordered_map<common::StationIndex, std::list<Entry>::iterator> index_;
+  GoalLru<Table> tables_;
   std::vector<common::StationIndex> queue_;
   struct HeapEntry {
     double key;
