@@ -198,6 +198,57 @@ struct Coordinator::State {
     fillItineraryMetrics(*map, model, itinerary, release, occupancy.get());
   }
 
+  // ----------------------------------------------------------- horizon ----
+
+  /// The plans are conflict-free for what they reach by window_end
+  /// (CoordinatorOptions::horizon_s); +inf without a horizon.
+  Time window_end = kInfiniteTime;
+  bool windowed() const { return std::isfinite(options.horizon_s); }
+
+  /// The part of an itinerary the table holds and conflicts are looked for
+  /// in: the visits it comes into by window_end. Beyond that the robot is not
+  /// there for anyone planning now (rolling-horizon resolution: the window
+  /// moves on with advanceHorizon() and what comes into it is resolved then).
+  timing::Itinerary window(const timing::Itinerary& itinerary) const {
+    timing::Itinerary part = itinerary;
+    if (!windowed()) return part;
+    std::size_t keep = 0;
+    while (keep < part.visits.size() && part.visits[keep].t_in <= window_end) ++keep;
+    part.visits.resize(keep);
+    // A held robot stands only until it is tried again (the next roll at the
+    // latest), not for good: others may plan past it beyond the window, and
+    // if it is still there when the window reaches them they yield then.
+    // Standing for good would cut its lane for everyone behind it at once.
+    if (!part.visits.empty() && part.visits.back().t_out == kInfiniteTime) {
+      const auto found = robots.find(itinerary.robot);
+      if (found != robots.end() && found->second.status == RobotStatus::Held) {
+        part.visits.back().t_out = std::max(part.visits.back().t_in, window_end);
+      }
+    }
+    return part;
+  }
+
+  void reserve(const timing::Itinerary& itinerary) {
+    if (windowed()) {
+      table.reserve(window(itinerary));
+    } else {
+      table.reserve(itinerary);
+    }
+  }
+
+  std::vector<Conflict> conflictsWith(const timing::Itinerary& itinerary) const {
+    return windowed() ? detector.conflictsWith(window(itinerary), table)
+                      : detector.conflictsWith(itinerary, table);
+  }
+
+  /// The ConflictDetector over a set of plans, within the window.
+  std::vector<Conflict> detectAll(std::vector<timing::Itinerary> itineraries) const {
+    if (windowed()) {
+      for (auto& it : itineraries) it = window(it);
+    }
+    return detector.detect(itineraries, table.closures());
+  }
+
   /// The Table 1 timing of a route from a standing start, no regard to others.
   timing::Itinerary unobstructed(const RobotRecord& r, const Anchor& anchor,
                                  const std::vector<StationIndex>& route) const {
@@ -279,6 +330,12 @@ struct Coordinator::State {
     timing::Itinerary c = r.itinerary;
     c.visits.resize(p.index + 1);
     c.visits.back().t_out = p.commit_until;
+    // Waiting in a dead end it can only leave the way anyone else would come
+    // in: until its planned departure nobody may plan to drive in (it would
+    // trap both).
+    if (p.index > 0 && map->neighbours(c.visits.back().station).size() == 1) {
+      c.visits.back().t_out = std::max(p.commit_until, r.itinerary.visits[p.index].t_out);
+    }
     return c;
   }
 
@@ -497,7 +554,7 @@ struct Coordinator::State {
       RobotRecord& r = robots.at(id);
       table.release(id);
       if (r.fixed() || r.itinerary.empty()) {
-        table.reserve(r.itinerary);
+        reserve(r.itinerary);
         continue;
       }
       const Position p = initial ? Position{0, startAnchor(r), r.request.release, false} : position(r, t);
@@ -505,7 +562,7 @@ struct Coordinator::State {
       // there too; otherwise (e.g. the station it drives into is held longer by
       // a late robot) it brakes and drives on as soon as it can.
       if (!initial) {
-        const auto hits = detector.conflictsWith(committed(r, t), table);
+        const auto hits = conflictsWith(committed(r, t));
         if (!hits.empty()) {
           RobotId fault_cause = -2;
           for (const Conflict& c : hits) {
@@ -529,9 +586,9 @@ struct Coordinator::State {
           }
         }
       }
-      const auto conflicts = detector.conflictsWith(r.itinerary, table);
+      const auto conflicts = conflictsWith(r.itinerary);
       if (conflicts.empty() && r.status != RobotStatus::Held) {
-        table.reserve(r.itinerary);
+        reserve(r.itinerary);
         continue;
       }
       const Conflict trigger = conflicts.empty() ? Conflict{} : conflicts.front();
@@ -574,7 +631,7 @@ struct Coordinator::State {
     r.status = RobotStatus::Planned;
     r.strategy = decision.chosen;
     r.intended_route = chosen.route();
-    table.reserve(r.itinerary);
+    reserve(r.itinerary);
     if (decisions) decisions->push_back(decision);
     if (!result) return;
     RobotChange change;
@@ -602,18 +659,18 @@ struct Coordinator::State {
       if (id == r.request.robot || o.fixed() || o.status == RobotStatus::Held) continue;
       if (rank(o) < mine || queue.count(rank(o))) continue;
       higher.release(id);
-      higher.reserve(committed(o, t));
+      higher.reserve(window(committed(o, t)));
     }
     auto [decision, chosen] = decide(r, anchor, route, r.itinerary,
                                      work.has_trigger ? work.trigger : Conflict{}, why, true, &higher);
     if (decision.chosen == Strategy::Hold) return std::nullopt;
-    for (const Conflict& c : detector.conflictsWith(chosen, table)) {
+    for (const Conflict& c : conflictsWith(chosen)) {
       for (std::size_t i = 1; i < c.robots.size(); ++i) {
         const auto found = robots.find(c.robots[i]);
         if (found == robots.end() || found->second.fixed() || found->first == r.request.robot) continue;
         if (found->second.status == RobotStatus::Held || queue.count(rank(found->second))) continue;
         table.release(found->first);
-        table.reserve(committed(found->second, t));
+        reserve(committed(found->second, t));
         Work w;
         w.why = describeConflict(found->first, c) + " with robot " + std::to_string(r.request.robot) +
                 ", which has the higher priority and no other way";
@@ -653,13 +710,13 @@ struct Coordinator::State {
         evaded = true;
       }
     }
-    for (const Conflict& c : evaded ? std::vector<Conflict>{} : detector.conflictsWith(r.itinerary, table)) {
+    for (const Conflict& c : evaded ? std::vector<Conflict>{} : conflictsWith(r.itinerary)) {
       bool unavoidable = c.kind == ConflictKind::Closure;
       for (std::size_t i = 1; i < c.robots.size() && !unavoidable; ++i) {
         const auto found = robots.find(c.robots[i]);
         if (found == robots.end()) continue;
         const RobotRecord& o = found->second;
-        unavoidable = o.fixed() || (!initial && !detector.detect({r.itinerary, committed(o, t)}).empty());
+        unavoidable = o.fixed() || (!initial && !detector.detect({window(r.itinerary), window(committed(o, t))}).empty());
       }
       if (!unavoidable) continue;
       if (auto away = evade(r, anchor, false)) {
@@ -683,11 +740,11 @@ struct Coordinator::State {
       upsertChange(*result, change);
     }
     if (!first_hold) {
-      table.reserve(r.itinerary);
+      reserve(r.itinerary);
       return;
     }
-    const auto blocked = detector.conflictsWith(r.itinerary, table);
-    table.reserve(r.itinerary);
+    const auto blocked = conflictsWith(r.itinerary);
+    reserve(r.itinerary);
     for (const Conflict& c : blocked) {
       for (std::size_t i = 1; i < c.robots.size(); ++i) {
         const RobotId other = c.robots[i];
@@ -695,7 +752,7 @@ struct Coordinator::State {
         if (found == robots.end() || found->second.fixed() || other == id) continue;
         if (queue.count(rank(found->second))) continue;
         table.release(other);
-        table.reserve(initial ? startWindow(found->second) : committed(found->second, t));
+        reserve(initial ? startWindow(found->second) : committed(found->second, t));
         Work w;
         w.why = "robot " + std::to_string(id) + " has no feasible plan and stands at station " +
                 sid(anchor.station) + " on its route";
@@ -765,6 +822,19 @@ struct Coordinator::State {
   /// and stay at least a start pass (for good when `park`: it is its goal);
   /// nullopt when the station is held for good.
   std::optional<Time> firstFreeArrival(StationIndex station, Time earliest, bool park) const {
+    // A held robot standing there stands for good as far as anyone who cannot
+    // wait elsewhere is concerned (the window shows its stand only up to
+    // window_end: see window()).
+    if (windowed()) {
+      for (const auto& hold : table.stationHolds(station)) {
+        const auto found = robots.find(hold.robot);
+        if (found == robots.end() || found->second.status != RobotStatus::Held) continue;
+        const auto& visits = found->second.itinerary.visits;
+        if (!visits.empty() && visits.back().station == station && visits.back().t_out == kInfiniteTime) {
+          return std::nullopt;
+        }
+      }
+    }
     for (std::size_t g = table.firstGapEndingAfter(station, earliest + model.startExit());
          g < table.gapCount(station); ++g) {
       const auto gap = table.gap(station, g);
@@ -819,7 +889,7 @@ struct Coordinator::State {
     r.stop_remaining = remaining;
     r.stop_time = stop_time;
     r.stop_closure_from = closed_from;
-    table.reserve(r.itinerary);
+    reserve(r.itinerary);
     if (result) {
       RobotChange change;
       change.robot = id;
@@ -847,7 +917,9 @@ struct Coordinator::State {
     for (std::size_t i = 0; i < visits.size(); ++i) {
       if (visits[i].t_in <= t) k = i;
     }
-    const bool in_zone = t <= visits[k].t_out || k + 1 == visits.size();
+    // Windows are half open: at t_out it has left (the next robot may come
+    // in at that instant), so a stop then is on the segment beyond.
+    const bool in_zone = t < visits[k].t_out || k + 1 == visits.size();
     Anchor anchor;
     anchor.release = r.request.release;
     std::vector<StationIndex> route;
@@ -885,7 +957,7 @@ struct Coordinator::State {
         const auto found = robots.find(other);
         if (found == robots.end() || found->second.fixed() || queue.count(rank(found->second))) continue;
         table.release(other);
-        table.reserve(committed(found->second, t));
+        reserve(committed(found->second, t));
         Work w;
         w.why = "robot " + std::to_string(id) + " has stopped on segment " + sid(visits[k].station) +
                 "-" + sid(next);
@@ -908,7 +980,7 @@ struct Coordinator::State {
     r.status = chosen.goal() == r.request.goal ? RobotStatus::Planned : RobotStatus::Held;
     r.strategy = r.status == RobotStatus::Held ? Strategy::Hold : decision.chosen;
     if (r.status == RobotStatus::Planned) r.intended_route = chosen.route();
-    table.reserve(r.itinerary);
+    reserve(r.itinerary);
     if (result) {
       RobotChange change;
       change.robot = id;
@@ -979,12 +1051,15 @@ struct Coordinator::State {
     for (std::size_t i = 0; i < visits.size(); ++i) {
       if (visits[i].t_in <= t) k = i;
     }
-    const bool in_zone = t <= visits[k].t_out || k + 1 == visits.size();
+    // Windows are half open: at t_out it has left (the next robot may come
+    // in at that instant), so a stop then is on the segment beyond.
+    const bool in_zone = t < visits[k].t_out || k + 1 == visits.size();
     const auto closeStation = [&](StationIndex s) {
       timing::Closure c;
       c.resource = timing::Closure::Resource::Station;
       c.index = s;
-      c.from = t;
+      // Before its release it is not there yet: closed from when it appears.
+      c.from = std::max(t, visits[k].t_in);
       c.cause = r.request.robot;
       stop.closures.push_back(c);
     };
@@ -1064,14 +1139,14 @@ struct Coordinator::State {
     r.status = RobotStatus::Stranded;
     r.strategy = Strategy::Forced;
     r.stranded_by = cause;
-    table.reserve(r.itinerary);
+    reserve(r.itinerary);
     for (const auto& closure : stop.closures) {
       table.addClosure(closure);
       for (const RobotId other : robotsMeeting(closure)) {
         const auto found = robots.find(other);
         if (found == robots.end() || found->second.fixed() || queue.count(rank(found->second))) continue;
         table.release(other);
-        table.reserve(committed(found->second, t));
+        reserve(committed(found->second, t));
         Work w;
         w.why = "its route crosses " + resourceName(closure) + ", where robot " +
                 std::to_string(r.request.robot) + " is stranded";
@@ -1137,7 +1212,7 @@ struct Coordinator::State {
     auto [decision, chosen] = decide(r, p.anchor, from_anchor, r.itinerary, Conflict{},
                                      "retried: it had no feasible plan");
     if (decision.chosen == Strategy::Hold) {
-      table.reserve(r.itinerary);
+      reserve(r.itinerary);
       return;
     }
     adopt(r, decision, chosen, /*was_held=*/true, r.itinerary.arrival, decision.why, nullptr, result);
@@ -1152,15 +1227,179 @@ struct Coordinator::State {
         all.insert(all.end(), r.pieces.begin(), r.pieces.end());
         all.push_back(r.itinerary);
       }
-      result.conflicts_after = detector.detect(all, table.closures());
+      result.conflicts_after = detectAll(std::move(all));
       return;
     }
     for (const RobotChange& change : result.changes) {
       const auto found = robots.find(change.robot);
       if (found == robots.end()) continue;
-      for (const Conflict& c : detector.conflictsWith(found->second.itinerary, table)) {
+      for (const Conflict& c : conflictsWith(found->second.itinerary)) {
         result.conflicts_after.push_back(c);
       }
+    }
+  }
+
+  /// Moves the window to t + horizon_s (never back): each plan's part that
+  /// comes into it enters the table, and every conflict found there is
+  /// resolved by the rule: the robot that yields (to a fixed or held robot,
+  /// to closed track, else the lower rank) re-coordinates, in rank order,
+  /// against everything else in the window. Held robots are tried again.
+  void rollWindow(Time t, EventResult& result) {
+    if (!windowed()) return;
+    const Time end = t + options.horizon_s;
+    if (end <= window_end) return;
+    window_end = end;
+    for (const auto& [id, r] : robots) {
+      table.release(id);
+      for (const auto& piece : r.pieces) reserve(piece);
+      reserve(r.itinerary);
+    }
+    // Who keeps its plan in a conflict of o and r: a robot that can no longer
+    // change (fixed, or the conflict is with what it is committed to: it is
+    // parked there, driving in), then a held robot, then the higher rank.
+    const auto wins = [&](const RobotRecord& o, const RobotRecord& r) {
+      if (o.fixed()) return true;
+      if (!detector.detect({window(r.itinerary), window(committed(o, t))}).empty()) return true;
+      if (!detector.detect({window(o.itinerary), window(committed(r, t))}).empty()) return false;
+      const bool o_held = o.status == RobotStatus::Held;
+      const bool r_held = r.status == RobotStatus::Held;
+      if (o_held != r_held) return o_held;
+      return rank(o) < rank(r);
+    };
+    std::map<Rank, Work> queue;
+    for (const auto& [id, r] : robots) {
+      if (r.fixed()) continue;
+      for (const Conflict& c : conflictsWith(r.itinerary)) {
+        bool yields = c.kind == ConflictKind::Closure;
+        for (std::size_t i = 1; i < c.robots.size() && !yields; ++i) {
+          const auto found = robots.find(c.robots[i]);
+          yields = found != robots.end() && wins(found->second, r);
+        }
+        if (!yields) continue;
+        Work w;
+        w.why = describeConflict(id, c) + ", now within the planning window";
+        w.trigger = c;
+        w.has_trigger = true;
+        queue.emplace(rank(r), w);
+        break;
+      }
+    }
+    for (const auto& [key, work] : queue) {
+      table.release(key.second);
+      reserve(committed(robots.at(key.second), t));
+    }
+    processQueue(queue, t, nullptr, &result, nullptr, false);
+    retryHeld(t, &result);
+  }
+
+  /// A stopped robot (its fault cleared, or stranded behind one) carries on:
+  /// on open track it drives into the station ahead once that is free (still
+  /// stranded if it is held for good), then it is re-coordinated from there;
+  /// with no plan it stands and those it blocks go around it.
+  void resume(RobotRecord& r, Time now, EventResult& result, const std::string& reason, bool own) {
+    const RobotId id = r.request.robot;
+    r.priority = r.request.priority;
+    r.status = RobotStatus::Planned;
+    r.stranded_by = -1;
+    table.release(id);
+    const Time arrival_before = kInfiniteTime;  // stopped: no arrival while faulted
+    Anchor anchor;
+    std::vector<StationIndex> route = r.intended_route;
+    if (!r.stopped_on_segment) {
+      const Position p = position(r, now);
+      anchor = p.anchor;
+      anchor.earliest_departure = std::max(now, anchor.earliest_departure);
+      const std::size_t k = anchor.prefix.size();
+      if (route.size() > k && route[k] == anchor.station) {
+        route.erase(route.begin(), route.begin() + static_cast<std::ptrdiff_t>(k));
+      } else {
+        route = {anchor.station};
+      }
+    } else {
+      // It drives on into the station it was heading for, once that is free;
+      // until its rear is in that zone the segment stays closed for others.
+      const auto free_at =
+          firstFreeArrival(r.stop_next, now + r.stop_remaining, r.stop_next == r.request.goal);
+      if (!free_at) {
+        const timing::Itinerary piece = r.itinerary;
+        stuckOnSegment(r, piece, r.stop_segment, r.stop_next, r.stop_time, r.stop_closure_from,
+                         r.stop_remaining, &result, reason);
+        return;
+      }
+      const Time arrive = *free_at;
+      timing::Closure rest;
+      rest.resource = timing::Closure::Resource::Segment;
+      rest.index = r.stop_segment;
+      rest.from = r.stop_closure_from;
+      rest.until = arrive + model.bodyLag(timing::PassKind::Straight);
+      rest.cause = id;
+      table.addClosure(rest);
+      r.pieces.push_back(r.itinerary);
+      anchor.station = r.stop_next;
+      anchor.t_in = arrive;
+      anchor.earliest_departure = arrive;
+      anchor.release = r.request.release;
+      r.itinerary = holdAt(r, anchor);
+      r.stopped_on_segment = false;
+    }
+    if (route.empty() || route.front() != anchor.station) route = {anchor.station};
+    if (route.size() < 2 && anchor.station != r.request.goal) {
+      const auto classic = dijkstra->fastest(anchor.station, r.request.goal);
+      if (classic) route = classic.stations;
+    }
+    const timing::Itinerary initial = unobstructed(r, anchor, route);
+    RobotChange change;
+    change.robot = id;
+    change.what = RobotChange::What::Resumed;
+    change.why = reason + "; it carries on" + (own ? " from station " + sid(anchor.station) : std::string());
+    change.arrival_before = arrival_before;
+    if (anchor.station == r.request.goal) {
+      // Stopped at its goal: it simply stays parked there.
+      r.itinerary = holdAt(r, anchor);
+      r.strategy = Strategy::Forced;
+      change.strategy = Strategy::Forced;
+      reserve(r.itinerary);
+      change.arrival_after = r.itinerary.arrival;
+      result.changes.push_back(change);
+      return;
+    }
+    auto [decision, chosen] = decide(r, anchor, route, initial, Conflict{}, change.why);
+    if (decision.chosen == Strategy::Hold) {
+      r.status = RobotStatus::Held;
+      r.strategy = Strategy::Hold;
+      r.intended_route = route;
+      r.itinerary = holdAt(r, anchor);
+      change.what = RobotChange::What::Held;
+    } else {
+      r.itinerary = chosen;
+      r.strategy = decision.chosen;
+      r.intended_route = chosen.route();
+    }
+    change.strategy = r.strategy;
+    change.arrival_after = r.itinerary.arrival;
+    change.decision = decision;
+    result.changes.push_back(change);
+    if (r.status == RobotStatus::Held) {
+      // Its hold may block others: re-coordinate them around it.
+      std::map<Rank, Work> queue;
+      for (const Conflict& c : conflictsWith(r.itinerary)) {
+        for (std::size_t i = 1; i < c.robots.size(); ++i) {
+          const auto found = robots.find(c.robots[i]);
+          if (found == robots.end() || found->second.fixed()) continue;
+          Work w;
+          w.why = "robot " + std::to_string(id) + " has no feasible plan and stands at station " +
+                  sid(anchor.station);
+          queue.emplace(rank(found->second), w);
+        }
+      }
+      reserve(r.itinerary);
+      for (const auto& [key, work] : queue) {
+        table.release(key.second);
+        reserve(committed(robots.at(key.second), now));
+      }
+      processQueue(queue, now, nullptr, &result, nullptr, false);
+    } else {
+      reserve(r.itinerary);
     }
   }
 
@@ -1183,7 +1422,7 @@ struct Coordinator::State {
       }
     };
     // 1. Whoever meets its fixed part must change, whatever the priority.
-    for (const Conflict& c : detector.conflictsWith(fixed_part, table)) {
+    for (const Conflict& c : conflictsWith(fixed_part)) {
       for (std::size_t i = 1; i < c.robots.size(); ++i) {
         const auto found = robots.find(c.robots[i]);
         if (found == robots.end() || found->second.fixed()) continue;
@@ -1201,7 +1440,7 @@ struct Coordinator::State {
     bool yields = false;
     Conflict yield_trigger;
     std::vector<std::pair<RobotId, Conflict>> lower;
-    for (const Conflict& c : detector.conflictsWith(tentative, table)) {
+    for (const Conflict& c : conflictsWith(tentative)) {
       bool other_wins = c.kind == ConflictKind::Closure;
       for (std::size_t i = 1; i < c.robots.size(); ++i) {
         const auto found = robots.find(c.robots[i]);
@@ -1210,7 +1449,7 @@ struct Coordinator::State {
         involve(o.request.robot);
         if (queue.count(rank(o))) continue;  // it changes anyway
         if (o.fixed() || o.status == RobotStatus::Held || rank(o) < rank(x) ||
-            !detector.detect({tentative, committed(o, t)}).empty()) {
+            !detector.detect({window(tentative), window(committed(o, t))}).empty()) {
           other_wins = true;
         } else {
           lower.emplace_back(o.request.robot, c);
@@ -1239,13 +1478,13 @@ struct Coordinator::State {
         queue.emplace(rank(o), w);
       }
     }
-    result.conflicts_before = detector.detect(involved, table.closures());
+    result.conflicts_before = detectAll(involved);
     for (const auto& [key, work] : queue) {
       if (key.second == id) continue;
       table.release(key.second);
-      table.reserve(committed(robots.at(key.second), t));
+      reserve(committed(robots.at(key.second), t));
     }
-    table.reserve(yields ? fixed_part : tentative);
+    reserve(yields ? fixed_part : tentative);
     processQueue(queue, t, nullptr, &result, nullptr, false);
     retryHeld(t, &result);
     finish(result);
@@ -1272,6 +1511,7 @@ CoordinationReport Coordinator::coordinate(const std::vector<Request>& requests)
   s.robots.clear();
   s.table = reservation::ReservationTable(*s.map, s.kinematics);
   s.now = -kInfiniteTime;
+  s.window_end = kInfiniteTime;
   std::unordered_set<StationIndex> starts;
   for (const Request& q : requests) {
     if (q.start >= s.map->stationCount() || q.goal >= s.map->stationCount()) {
@@ -1296,6 +1536,13 @@ CoordinationReport Coordinator::coordinate(const std::vector<Request>& requests)
     r.request = q;
     r.priority = q.priority;
     s.robots.emplace(q.robot, std::move(r));
+  }
+
+  // With a horizon the first window starts at the earliest release.
+  if (s.windowed() && !requests.empty()) {
+    Time first = kInfiniteTime;
+    for (const Request& q : requests) first = std::min(first, q.release);
+    s.window_end = first + s.options.horizon_s;
   }
 
   // Before: each robot on its classic route, no regard to the others.
@@ -1330,10 +1577,10 @@ CoordinationReport Coordinator::coordinate(const std::vector<Request>& requests)
   std::map<State::Rank, State::Work> queue;
   for (auto& [id, r] : s.robots) {
     if (r.status == RobotStatus::NoRoute) {
-      s.table.reserve(r.itinerary);
+      s.reserve(r.itinerary);
       continue;
     }
-    s.table.reserve(s.startWindow(r));
+    s.reserve(s.startWindow(r));
     queue.emplace(s.rank(r), State::Work{});
   }
   s.processQueue(queue, -kInfiniteTime, &report.decisions, nullptr, &report.strategy, true);
@@ -1351,11 +1598,11 @@ CoordinationReport Coordinator::coordinate(const std::vector<Request>& requests)
       report.strategy[id] = decision.chosen;
       report.decisions.push_back(decision);
     }
-    s.table.reserve(r.itinerary);
+    s.reserve(r.itinerary);
   }
   report.replans = report.decisions.size();
   report.after = itineraries();
-  report.conflicts_after = s.detector.detect(report.after, s.table.closures());
+  report.conflicts_after = s.detectAll(report.after);
   return report;
 }
 
@@ -1448,7 +1695,7 @@ EventResult Coordinator::robotFault(RobotId robot, Time now) {
   x.strategy = Strategy::Forced;
   x.late_station = kNoStation;
   s.table.release(robot);
-  s.table.reserve(x.itinerary);
+  s.reserve(x.itinerary);
   std::map<State::Rank, State::Work> queue;
   std::vector<timing::Itinerary> involved{x.itinerary};
   for (const auto& closure : stop.closures) {
@@ -1465,7 +1712,7 @@ EventResult Coordinator::robotFault(RobotId robot, Time now) {
     }
   }
   // Anyone else meeting the stopped robot itself (its open-ended hold).
-  for (const Conflict& c : s.detector.conflictsWith(x.itinerary, s.table)) {
+  for (const Conflict& c : s.conflictsWith(x.itinerary)) {
     for (std::size_t i = 1; i < c.robots.size(); ++i) {
       const auto found = s.robots.find(c.robots[i]);
       if (found == s.robots.end() || found->second.fixed()) continue;
@@ -1476,7 +1723,7 @@ EventResult Coordinator::robotFault(RobotId robot, Time now) {
       involved.push_back(found->second.itinerary);
     }
   }
-  result.conflicts_before = s.detector.detect(involved, s.table.closures());
+  result.conflicts_before = s.detectAll(involved);
   RobotChange change;
   change.robot = robot;
   change.what = RobotChange::What::Faulted;
@@ -1491,7 +1738,7 @@ EventResult Coordinator::robotFault(RobotId robot, Time now) {
   result.changes.push_back(change);
   for (const auto& [key, work] : queue) {
     s.table.release(key.second);
-    s.table.reserve(s.committed(s.robots.at(key.second), now));
+    s.reserve(s.committed(s.robots.at(key.second), now));
   }
   s.processQueue(queue, now, nullptr, &result, nullptr, false);
   s.retryHeld(now, &result);
@@ -1520,114 +1767,23 @@ EventResult Coordinator::faultCleared(RobotId robot, Time now) {
     return s.robots.at(a).stop_remaining < s.robots.at(b).stop_remaining;
   });
   for (const RobotId id : resume) {
-    RobotRecord& r = s.robots.at(id);
     if (id != robot) s.table.removeClosures(id);
-    r.priority = r.request.priority;
-    r.status = RobotStatus::Planned;
-    r.stranded_by = -1;
-    s.table.release(id);
-    const Time arrival_before = kInfiniteTime;  // stopped: no arrival while faulted
-    Anchor anchor;
-    std::vector<StationIndex> route = r.intended_route;
-    if (!r.stopped_on_segment) {
-      const State::Position p = s.position(r, now);
-      anchor = p.anchor;
-      anchor.earliest_departure = std::max(now, anchor.earliest_departure);
-      const std::size_t k = anchor.prefix.size();
-      if (route.size() > k && route[k] == anchor.station) {
-        route.erase(route.begin(), route.begin() + static_cast<std::ptrdiff_t>(k));
-      } else {
-        route = {anchor.station};
-      }
-    } else {
-      // It drives on into the station it was heading for, once that is free;
-      // until its rear is in that zone the segment stays closed for others.
-      const auto free_at =
-          s.firstFreeArrival(r.stop_next, now + r.stop_remaining, r.stop_next == r.request.goal);
-      if (!free_at) {
-        const timing::Itinerary piece = r.itinerary;
-        s.stuckOnSegment(r, piece, r.stop_segment, r.stop_next, r.stop_time, r.stop_closure_from,
-                         r.stop_remaining, &result, "its fault was cleared");
-        continue;
-      }
-      const Time arrive = *free_at;
-      timing::Closure rest;
-      rest.resource = timing::Closure::Resource::Segment;
-      rest.index = r.stop_segment;
-      rest.from = r.stop_closure_from;
-      rest.until = arrive + s.model.bodyLag(timing::PassKind::Straight);
-      rest.cause = id;
-      s.table.addClosure(rest);
-      r.pieces.push_back(r.itinerary);
-      anchor.station = r.stop_next;
-      anchor.t_in = arrive;
-      anchor.earliest_departure = arrive;
-      anchor.release = r.request.release;
-      r.itinerary = s.holdAt(r, anchor);
-      r.stopped_on_segment = false;
-    }
-    if (route.empty() || route.front() != anchor.station) route = {anchor.station};
-    if (route.size() < 2 && anchor.station != r.request.goal) {
-      const auto classic = s.dijkstra->fastest(anchor.station, r.request.goal);
-      if (classic) route = classic.stations;
-    }
-    const timing::Itinerary initial = s.unobstructed(r, anchor, route);
-    RobotChange change;
-    change.robot = id;
-    change.what = RobotChange::What::Resumed;
-    change.why = id == robot ? "its fault was cleared; it carries on from station " + s.sid(anchor.station)
-                             : "robot " + std::to_string(robot) + "'s fault was cleared; it carries on";
-    change.arrival_before = arrival_before;
-    if (anchor.station == r.request.goal) {
-      // Stopped at its goal: it simply stays parked there.
-      r.itinerary = s.holdAt(r, anchor);
-      r.strategy = Strategy::Forced;
-      change.strategy = Strategy::Forced;
-      s.table.reserve(r.itinerary);
-      change.arrival_after = r.itinerary.arrival;
-      result.changes.push_back(change);
-      continue;
-    }
-    auto [decision, chosen] = s.decide(r, anchor, route, initial, Conflict{}, change.why);
-    if (decision.chosen == Strategy::Hold) {
-      r.status = RobotStatus::Held;
-      r.strategy = Strategy::Hold;
-      r.intended_route = route;
-      r.itinerary = s.holdAt(r, anchor);
-      change.what = RobotChange::What::Held;
-    } else {
-      r.itinerary = chosen;
-      r.strategy = decision.chosen;
-      r.intended_route = chosen.route();
-    }
-    change.strategy = r.strategy;
-    change.arrival_after = r.itinerary.arrival;
-    change.decision = decision;
-    result.changes.push_back(change);
-    if (r.status == RobotStatus::Held) {
-      // Its hold may block others: re-coordinate them around it.
-      std::map<State::Rank, State::Work> queue;
-      for (const Conflict& c : s.detector.conflictsWith(r.itinerary, s.table)) {
-        for (std::size_t i = 1; i < c.robots.size(); ++i) {
-          const auto found = s.robots.find(c.robots[i]);
-          if (found == s.robots.end() || found->second.fixed()) continue;
-          State::Work w;
-          w.why = "robot " + std::to_string(id) + " has no feasible plan and stands at station " +
-                  s.sid(anchor.station);
-          queue.emplace(s.rank(found->second), w);
-        }
-      }
-      s.table.reserve(r.itinerary);
-      for (const auto& [key, work] : queue) {
-        s.table.release(key.second);
-        s.table.reserve(s.committed(s.robots.at(key.second), now));
-      }
-      s.processQueue(queue, now, nullptr, &result, nullptr, false);
-    } else {
-      s.table.reserve(r.itinerary);
-    }
+    s.resume(s.robots.at(id), now, result,
+             id == robot ? "its fault was cleared" : "robot " + std::to_string(robot) + "'s fault was cleared",
+             id == robot);
   }
   s.retryHeld(now, &result);
+  s.finish(result);
+  return result;
+}
+
+EventResult Coordinator::advanceHorizon(Time now) {
+  State& s = *state_;
+  s.advance(now, "advanceHorizon");
+  EventResult result;
+  result.time = now;
+  s.rollWindow(now, result);
+  result.event = "planning window moved on to " + fmt(s.window_end) + " s (at " + fmt(now) + " s)";
   s.finish(result);
   return result;
 }
@@ -1767,6 +1923,7 @@ std::vector<RobotId> Coordinator::robots() const {
 }
 const reservation::ReservationTable& Coordinator::table() const { return state_->table; }
 common::Time Coordinator::now() const { return state_->now; }
+common::Time Coordinator::horizonEnd() const { return state_->window_end; }
 const track::TrackMap& Coordinator::map() const { return *state_->map; }
 const track::Kinematics& Coordinator::kinematics() const { return state_->kinematics; }
 

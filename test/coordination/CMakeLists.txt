@@ -4,6 +4,7 @@ rail_planner_add_test(coordination_test SOURCES
   coordinator_test.cpp
   scenario_test.cpp
   events_test.cpp
+  horizon_test.cpp
   fab_faults_test.cpp
   spacetime_svg_test.cpp)
 

@@ -19,35 +19,10 @@ using common::kInfiniteTime;
 using common::RobotId;
 using common::StationIndex;
 using test::demoKinematics;
-
-/// A w × h grid of 5 m cells with about `blocked` of the cells removed, connected.
-track::TrackMap randomGrid(std::mt19937& rng, int w, int h, double blocked) {
-  std::bernoulli_distribution block(blocked);
-  for (;;) {
-    track::TrackMap map;
-    std::vector<int> index(static_cast<std::size_t>(w * h), -1);
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        if (block(rng)) continue;
-        index[static_cast<std::size_t>(y * w + x)] = static_cast<int>(
-            map.addStation({y * w + x + 1, track::StationKind::Junction, {x * 5.0, y * 5.0}, ""}));
-      }
-    }
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        const int s = index[static_cast<std::size_t>(y * w + x)];
-        if (s < 0) continue;
-        if (x + 1 < w && index[static_cast<std::size_t>(y * w + x + 1)] >= 0) {
-          map.addSegment(static_cast<StationIndex>(s), static_cast<StationIndex>(index[static_cast<std::size_t>(y * w + x + 1)]));
-        }
-        if (y + 1 < h && index[static_cast<std::size_t>((y + 1) * w + x)] >= 0) {
-          map.addSegment(static_cast<StationIndex>(s), static_cast<StationIndex>(index[static_cast<std::size_t>((y + 1) * w + x)]));
-        }
-      }
-    }
-    if (map.stationCount() > static_cast<std::size_t>(w * h / 2) && map.componentCount() == 1) return map;
-  }
-}
+using test::randomGrid;
+using test::randomRequests;
+using test::snapshot;
+using test::expectUntouched;
 
 void expectValid(const Coordinator& c, const std::string& where) {
   const auto plans = c.itineraries();
@@ -55,49 +30,6 @@ void expectValid(const Coordinator& c, const std::string& where) {
   ASSERT_TRUE(report.ok()) << where << ": " << report.summary() << "\n"
                            << report.violations[0].describe(c.map()) << " (" << report.violations[0].detail << ")";
   ASSERT_TRUE(ConflictDetector(c.map(), c.kinematics()).detect(plans, c.closures()).empty()) << where;
-}
-
-std::map<RobotId, timing::Itinerary> snapshot(const Coordinator& c) {
-  std::map<RobotId, timing::Itinerary> out;
-  for (const RobotId id : c.robots()) out[id] = c.itinerary(id);
-  return out;
-}
-
-void expectUntouched(const Coordinator& c, const std::map<RobotId, timing::Itinerary>& before,
-                     const EventResult& result, const std::string& where) {
-  std::set<RobotId> changed;
-  for (const auto& change : result.changes) changed.insert(change.robot);
-  for (const auto& [id, it] : before) {
-    if (changed.count(id)) continue;
-    const auto robots = c.robots();
-    ASSERT_TRUE(std::find(robots.begin(), robots.end(), id) != robots.end()) << where;
-    const auto& now = c.itinerary(id);
-    ASSERT_EQ(now.visits.size(), it.visits.size()) << where << ": robot " << id << " changed unreported";
-    for (std::size_t i = 0; i < it.visits.size(); ++i) {
-      ASSERT_EQ(now.visits[i].station, it.visits[i].station) << where << ": robot " << id;
-      ASSERT_EQ(now.visits[i].t_in, it.visits[i].t_in) << where << ": robot " << id;
-      ASSERT_EQ(now.visits[i].t_out, it.visits[i].t_out) << where << ": robot " << id;
-    }
-  }
-}
-
-std::vector<Request> randomRequests(std::mt19937& rng, const track::TrackMap& map, int robots) {
-  std::vector<StationIndex> cells(map.stationCount());
-  for (StationIndex s = 0; s < cells.size(); ++s) cells[s] = s;
-  std::shuffle(cells.begin(), cells.end(), rng);
-  std::vector<int> priorities(static_cast<std::size_t>(robots));
-  for (int i = 0; i < robots; ++i) priorities[static_cast<std::size_t>(i)] = i + 1;
-  std::shuffle(priorities.begin(), priorities.end(), rng);
-  std::vector<Request> requests;
-  for (int i = 0; i < robots; ++i) {
-    Request r;
-    r.robot = i + 1;
-    r.priority = priorities[static_cast<std::size_t>(i)];
-    r.start = cells[static_cast<std::size_t>(i)];
-    r.goal = cells[static_cast<std::size_t>(robots + i)];
-    requests.push_back(r);
-  }
-  return requests;
 }
 
 TEST(CoordinatorEventsTest, RandomFleetsAreConflictFreeAndTerminate) {

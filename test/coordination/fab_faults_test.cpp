@@ -13,6 +13,7 @@
 #include <random>
 #include <set>
 
+#include "coordination/fixtures.hpp"
 #include "rail_planner/coordination/coordinator.hpp"
 #include "rail_planner/track/moving_ai_loader.hpp"
 #include "rail_planner/validation/validator.hpp"
@@ -23,6 +24,9 @@ namespace {
 
 using common::RobotId;
 using common::StationIndex;
+using test::expectUntouched;
+using test::expectValidInWindow;
+using test::snapshot;
 
 /// Requests between distinct load ports (the spur cells), one released per second.
 std::vector<Request> portRequests(std::mt19937& rng, const track::TrackMap& map, std::size_t robots) {
@@ -75,8 +79,7 @@ TEST(CoordinatorFabFaultsTest, FaultsAndClearsOnSingleLaneBaysStayConflictFree) 
           underway.push_back(id);
         }
       }
-      std::map<RobotId, timing::Itinerary> before;
-      for (const RobotId id : c.robots()) before[id] = c.itinerary(id);
+      const auto before = snapshot(c);
       const bool clear = !faulted.empty() && (underway.empty() || step % 3 == 2);
       if (!clear && underway.empty()) continue;
       const RobotId robot = clear ? faulted.front()
@@ -87,22 +90,12 @@ TEST(CoordinatorFabFaultsTest, FaultsAndClearsOnSingleLaneBaysStayConflictFree) 
                           (clear ? " clear " : " fault ") + std::to_string(robot);
       ASSERT_TRUE(result.conflicts_after.empty()) << where;
       ASSERT_EQ(validate(c), "") << where;
-      std::set<RobotId> changed;
       for (const auto& change : result.changes) {
-        changed.insert(change.robot);
         if (change.decision) ++replanned;
         if (change.what == RobotChange::What::Held) ++held;
       }
-      for (const auto& [id, it] : before) {
-        if (changed.count(id)) continue;
-        const auto& now_it = c.itinerary(id);
-        ASSERT_EQ(now_it.visits.size(), it.visits.size()) << where << ": robot " << id << " changed unreported";
-        for (std::size_t i = 0; i < it.visits.size(); ++i) {
-          ASSERT_EQ(now_it.visits[i].station, it.visits[i].station) << where << ": robot " << id;
-          ASSERT_EQ(now_it.visits[i].t_in, it.visits[i].t_in) << where << ": robot " << id;
-          ASSERT_EQ(now_it.visits[i].t_out, it.visits[i].t_out) << where << ": robot " << id;
-        }
-      }
+      expectUntouched(c, before, result, where);
+      if (::testing::Test::HasFatalFailure()) return;
     }
   }
   std::cout << "[ fab faults ] " << events << " events, " << replanned << " robots re-coordinated, "
@@ -110,6 +103,71 @@ TEST(CoordinatorFabFaultsTest, FaultsAndClearsOnSingleLaneBaysStayConflictFree) 
   EXPECT_GT(events, 60u);
   EXPECT_GT(replanned, 0u);
   EXPECT_GT(held, 0u);  // the fallback this layout needs was exercised
+}
+
+// The same layout run the way a dispatcher runs a rolling horizon
+// (CoordinatorOptions::horizon_s = 60 s, advanceHorizon() every 30 s) with a
+// fault or a clear after each roll: conflict-free within the window after
+// every call, unreported robots untouched, and the robots get home.
+TEST(CoordinatorFabFaultsTest, WithARollingHorizonTheWindowStaysConflictFree) {
+  RAIL_PLANNER_REQUIRE_SHARED(path, "fab/fab_small.map");
+  const auto grid = track::loadMovingAiMap(path, 1.0);
+  const auto& map = grid.track;
+  std::mt19937 rng(20261213);
+  CoordinatorOptions options;
+  options.horizon_s = 60.0;
+  std::size_t events = 0;
+  std::size_t rolls_replanned = 0;
+  std::size_t robots = 0;
+  std::size_t arrived = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    Coordinator c(map, track::Kinematics{}, options);
+    const auto requests = portRequests(rng, map, 80);
+    c.coordinate(requests);
+    expectValidInWindow(c, "trial " + std::to_string(trial));
+    for (int step = 0; step < 30; ++step) {
+      const double now = 30.0 * step;
+      const std::string at = "trial " + std::to_string(trial) + " step " + std::to_string(step);
+      auto before = snapshot(c);
+      const auto roll = c.advanceHorizon(now);
+      ASSERT_TRUE(roll.conflicts_after.empty()) << at << " roll: " << test::explain(roll, map);
+      expectValidInWindow(c, at + " roll");
+      expectUntouched(c, before, roll, at + " roll");
+      if (::testing::Test::HasFatalFailure()) return;
+      rolls_replanned += roll.replanned().size();
+      if (step >= 20) continue;  // the last rolls only let the fleet get home
+      std::vector<RobotId> underway;
+      std::vector<RobotId> faulted;
+      for (const RobotId id : c.robots()) {
+        const auto& it = c.itinerary(id);
+        if (c.status(id) == RobotStatus::Faulted) faulted.push_back(id);
+        if (c.status(id) == RobotStatus::Planned && it.visits.front().t_out < now && it.arrival > now) {
+          underway.push_back(id);
+        }
+      }
+      const bool clear = !faulted.empty() && (underway.empty() || step % 2 == 1 || step >= 16);
+      if (!clear && underway.empty()) continue;
+      const RobotId robot = clear ? faulted.front()
+                                  : underway[std::uniform_int_distribution<std::size_t>(0, underway.size() - 1)(rng)];
+      before = snapshot(c);
+      const auto result = clear ? c.faultCleared(robot, now) : c.robotFault(robot, now);
+      ++events;
+      const std::string where = at + (clear ? " clear " : " fault ") + std::to_string(robot);
+      ASSERT_TRUE(result.conflicts_after.empty()) << where << ": " << test::explain(result, map);
+      expectValidInWindow(c, where);
+      expectUntouched(c, before, result, where);
+      if (::testing::Test::HasFatalFailure()) return;
+    }
+    for (const auto& q : requests) {
+      ++robots;
+      if (c.status(q.robot) == RobotStatus::Planned && c.itinerary(q.robot).goal() == q.goal) ++arrived;
+    }
+  }
+  std::cout << "[ fab rolling horizon ] " << events << " events, " << rolls_replanned
+            << " robots re-coordinated by the rolls, " << arrived << " of " << robots << " robots home\n";
+  EXPECT_GT(events, 200u);
+  EXPECT_GT(rolls_replanned, 0u);
+  EXPECT_GE(arrived * 100, robots * 95);
 }
 
 }  // namespace

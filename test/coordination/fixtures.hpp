@@ -1,8 +1,17 @@
 #pragma once
 
 // Small hand-built tracks and timed routes for the coordination tests.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <random>
+#include <set>
 #include <string>
 #include <vector>
+
+#include "rail_planner/coordination/coordinator.hpp"
+#include "rail_planner/validation/validator.hpp"
 
 #include "rail_planner/timing/itinerary.hpp"
 #include "rail_planner/timing/route_timing.hpp"
@@ -62,6 +71,118 @@ inline timing::Itinerary timed(const track::TrackMap& map, const track::Kinemati
   itinerary.weighted_distance = timing.distance_m;
   itinerary.turns = timing.turns;
   return itinerary;
+}
+
+/// A w × h grid of 5 m cells with about `blocked` of the cells removed, connected.
+inline track::TrackMap randomGrid(std::mt19937& rng, int w, int h, double blocked) {
+  std::bernoulli_distribution block(blocked);
+  for (;;) {
+    track::TrackMap map;
+    std::vector<int> index(static_cast<std::size_t>(w * h), -1);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        if (block(rng)) continue;
+        index[static_cast<std::size_t>(y * w + x)] = static_cast<int>(
+            map.addStation({y * w + x + 1, track::StationKind::Junction, {x * 5.0, y * 5.0}, ""}));
+      }
+    }
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const int s = index[static_cast<std::size_t>(y * w + x)];
+        if (s < 0) continue;
+        if (x + 1 < w && index[static_cast<std::size_t>(y * w + x + 1)] >= 0) {
+          map.addSegment(static_cast<common::StationIndex>(s), static_cast<common::StationIndex>(index[static_cast<std::size_t>(y * w + x + 1)]));
+        }
+        if (y + 1 < h && index[static_cast<std::size_t>((y + 1) * w + x)] >= 0) {
+          map.addSegment(static_cast<common::StationIndex>(s), static_cast<common::StationIndex>(index[static_cast<std::size_t>((y + 1) * w + x)]));
+        }
+      }
+    }
+    if (map.stationCount() > static_cast<std::size_t>(w * h / 2) && map.componentCount() == 1) return map;
+  }
+}
+
+inline std::vector<Request> randomRequests(std::mt19937& rng, const track::TrackMap& map, int robots) {
+  std::vector<common::StationIndex> cells(map.stationCount());
+  for (common::StationIndex s = 0; s < cells.size(); ++s) cells[s] = s;
+  std::shuffle(cells.begin(), cells.end(), rng);
+  std::vector<int> priorities(static_cast<std::size_t>(robots));
+  for (int i = 0; i < robots; ++i) priorities[static_cast<std::size_t>(i)] = i + 1;
+  std::shuffle(priorities.begin(), priorities.end(), rng);
+  std::vector<Request> requests;
+  for (int i = 0; i < robots; ++i) {
+    Request r;
+    r.robot = i + 1;
+    r.priority = priorities[static_cast<std::size_t>(i)];
+    r.start = cells[static_cast<std::size_t>(i)];
+    r.goal = cells[static_cast<std::size_t>(robots + i)];
+    requests.push_back(r);
+  }
+  return requests;
+}
+
+/// Every robot's itinerary, by id.
+inline std::map<common::RobotId, timing::Itinerary> snapshot(const Coordinator& c) {
+  std::map<common::RobotId, timing::Itinerary> out;
+  for (const common::RobotId id : c.robots()) out[id] = c.itinerary(id);
+  return out;
+}
+
+/// ASSERTs that the robots an event did not report keep their itineraries bit for bit.
+inline void expectUntouched(const Coordinator& c, const std::map<common::RobotId, timing::Itinerary>& before,
+                     const EventResult& result, const std::string& where) {
+  std::set<common::RobotId> changed;
+  for (const auto& change : result.changes) changed.insert(change.robot);
+  for (const auto& [id, it] : before) {
+    if (changed.count(id)) continue;
+    const auto robots = c.robots();
+    ASSERT_TRUE(std::find(robots.begin(), robots.end(), id) != robots.end()) << where;
+    const auto& now = c.itinerary(id);
+    ASSERT_EQ(now.visits.size(), it.visits.size()) << where << ": robot " << id << " changed unreported";
+    for (std::size_t i = 0; i < it.visits.size(); ++i) {
+      ASSERT_EQ(now.visits[i].station, it.visits[i].station) << where << ": robot " << id;
+      ASSERT_EQ(now.visits[i].t_in, it.visits[i].t_in) << where << ": robot " << id;
+      ASSERT_EQ(now.visits[i].t_out, it.visits[i].t_out) << where << ": robot " << id;
+    }
+  }
+}
+
+/// The plans as far as the coordinator vouches for them: the visits entered
+/// by `end`; a held robot's open-ended stand lasts until it is tried again
+/// (the next roll), so it is cut at `end` too (kept at least 3 s, more than
+/// any pass, so the cut itself is drivable).
+inline std::vector<timing::Itinerary> cutAt(const Coordinator& c, common::Time end) {
+  std::vector<timing::Itinerary> out;
+  for (timing::Itinerary it : c.itineraries()) {
+    std::size_t keep = 0;
+    while (keep < it.visits.size() && it.visits[keep].t_in <= end) ++keep;
+    it.visits.resize(keep);
+    if (!it.visits.empty() && it.visits.back().t_out == common::kInfiniteTime &&
+        c.status(it.robot) == RobotStatus::Held) {
+      it.visits.back().t_out = std::max(end, it.visits.back().t_in + 3.0);
+    }
+    out.push_back(it);
+  }
+  return out;
+}
+
+inline void expectValidInWindow(const Coordinator& c, const std::string& where) {
+  ASSERT_LT(c.horizonEnd(), common::kInfiniteTime) << where;
+  const auto plans = cutAt(c, c.horizonEnd());
+  const auto report = validation::validate(c.map(), c.kinematics(), plans, c.closures());
+  ASSERT_TRUE(report.ok()) << where << " (window to " << c.horizonEnd() << " s): " << report.summary()
+                           << "\n" << report.violations[0].describe(c.map());
+}
+
+/// An event's changes and leftover conflicts, one per line (for failure messages).
+inline std::string explain(const EventResult& result, const track::TrackMap& map) {
+  std::string out = result.event;
+  for (const auto& change : result.changes) {
+    out += "\n  " + std::to_string(change.robot) + " " + toString(change.what) + " " +
+           toString(change.strategy) + ": " + change.why;
+  }
+  for (const auto& conflict : result.conflicts_after) out += "\n  left: " + conflict.describe(map);
+  return out;
 }
 
 }  // namespace rail_planner::coordination::test

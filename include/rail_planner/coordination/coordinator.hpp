@@ -157,6 +157,18 @@ struct CoordinatorOptions {
   /// EventResult::conflicts_after (O(fleet); off for real-time use, where
   /// conflicts_after covers the changed robots only).
   bool verify_whole_fleet = false;
+  /// Rolling-horizon resolution (windowed, as in WHCA* / RHCR): conflicts are
+  /// resolved for what the plans come into up to horizonEnd() = the last
+  /// advanceHorizon() time + horizon_s; each robot plans against the others'
+  /// plans up to there and the free track beyond. The caller moves the window
+  /// on with advanceHorizon(now), more often than horizon_s minus the notice
+  /// a robot needs (the simulator and the benchmark: every horizon_s / 2).
+  /// Searches and the cascade of an event then scale with the window, not the
+  /// plans' length; the price is that plans beyond the window may still
+  /// conflict (they are resolved when the window reaches them) and arrivals
+  /// are estimates. +inf (the default): whole plans are conflict-free after
+  /// every call, and advanceHorizon() does nothing.
+  double horizon_s = common::kInfiniteTime;
 };
 
 /**
@@ -287,6 +299,17 @@ class Coordinator {
   EventResult addRequest(const Request& request, common::Time now);
 
   /**
+   * Moves the planning window on to now + horizon_s (CoordinatorOptions) and
+   * resolves the conflicts that come into it: the yielding robot of each (the
+   * lower rank; anyone yields to a faulted, stranded or held robot and to
+   * closed track) re-coordinates as after an event; the others keep their
+   * itineraries bit for bit. Held robots are tried again. Events do not move
+   * the window. Without a horizon it only records the time.
+   * @throw std::invalid_argument when now is not finite or before a previous event
+   */
+  EventResult advanceHorizon(common::Time now);
+
+  /**
    * A robot leaves the fleet (taken off the track): its reservations go; no
    * other robot has to change. Held robots are tried again.
    * @throw std::invalid_argument on an unknown robot, or a time going back
@@ -317,6 +340,9 @@ class Coordinator {
   const reservation::ReservationTable& table() const;
   /// The time of the last event (−inf before any).
   common::Time now() const;
+  /// Up to when the plans are conflict-free: +inf without a horizon, else the
+  /// last advanceHorizon() time (coordinate(): the earliest release) + horizon_s.
+  common::Time horizonEnd() const;
 
   const track::TrackMap& map() const;
   const track::Kinematics& kinematics() const;

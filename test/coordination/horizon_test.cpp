@@ -1,0 +1,246 @@
+// Rolling-horizon coordination (CoordinatorOptions::horizon_s). After every
+// call the plans are conflict-free for what they reach by horizonEnd(), by the
+// independent validator on the plans cut there; robots a call does not report
+// keep their itineraries bit for bit; what is already driven is never
+// rewritten; and rolling the window on gets the fleet to its goals.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <random>
+#include <string>
+
+#include "coordination/fixtures.hpp"
+#include "rail_planner/coordination/coordinator.hpp"
+#include "rail_planner/validation/validator.hpp"
+
+namespace rail_planner::coordination {
+namespace {
+
+using common::kInfiniteTime;
+using common::RobotId;
+using common::StationIndex;
+using common::Time;
+using test::demoKinematics;
+using test::expectUntouched;
+using test::expectValidInWindow;
+using test::randomGrid;
+using test::randomRequests;
+using test::snapshot;
+
+/// Nothing driven before `t` changes: the visits a robot had left by then are
+/// the same (robots split in pieces by a stop on a segment are skipped).
+void expectPastKept(const Coordinator& c, const std::map<RobotId, timing::Itinerary>& before, Time t,
+                    const std::string& where) {
+  std::map<RobotId, int> pieces;
+  for (const auto& it : c.itineraries()) ++pieces[it.robot];
+  for (const auto& [id, old] : before) {
+    if (pieces[id] != 1) continue;
+    const auto& now = c.itinerary(id);
+    for (std::size_t i = 0; i < old.visits.size() && old.visits[i].t_out < t; ++i) {
+      ASSERT_LT(i, now.visits.size()) << where << ": robot " << id << " lost its past";
+      ASSERT_EQ(now.visits[i].station, old.visits[i].station) << where << ": robot " << id << " visit " << i;
+      ASSERT_EQ(now.visits[i].t_in, old.visits[i].t_in) << where << ": robot " << id << " visit " << i;
+      ASSERT_EQ(now.visits[i].t_out, old.visits[i].t_out) << where << ": robot " << id << " visit " << i;
+    }
+  }
+}
+
+std::vector<Request> staggered(std::mt19937& rng, const track::TrackMap& map, int robots, double spacing) {
+  auto requests = randomRequests(rng, map, robots);
+  for (std::size_t i = 0; i < requests.size(); ++i) requests[i].release = spacing * static_cast<double>(i);
+  return requests;
+}
+
+TEST(CoordinatorHorizonTest, WithoutAHorizonAdvanceHorizonOnlyRecordsTheTime) {
+  std::mt19937 rng(3);
+  const auto map = randomGrid(rng, 9, 7, 0.15);
+  Coordinator c(map, demoKinematics());
+  c.coordinate(randomRequests(rng, map, 8));
+  EXPECT_EQ(c.horizonEnd(), kInfiniteTime);
+  const auto before = snapshot(c);
+  const auto result = c.advanceHorizon(10.0);
+  EXPECT_TRUE(result.changes.empty());
+  EXPECT_EQ(c.now(), 10.0);
+  expectUntouched(c, before, result, "advanceHorizon without a horizon");
+}
+
+TEST(CoordinatorHorizonTest, CoordinateResolvesTheFirstWindowOnly) {
+  std::mt19937 rng(5);
+  CoordinatorOptions options;
+  options.horizon_s = 15.0;
+  int beyond = 0;  // fleets whose whole plans still conflict beyond the window
+  for (int trial = 0; trial < 40; ++trial) {
+    const auto map = randomGrid(rng, 9, 7, 0.15);
+    Coordinator c(map, demoKinematics(), options);
+    const auto report = c.coordinate(staggered(rng, map, 8, 2.0));
+    const std::string where = "trial " + std::to_string(trial);
+    EXPECT_EQ(c.horizonEnd(), 15.0) << where;  // the earliest release (0 s) + 15 s
+    EXPECT_TRUE(report.conflicts_after.empty()) << where;
+    expectValidInWindow(c, where);
+    if (::testing::Test::HasFatalFailure()) return;
+    if (!validation::validate(map, c.kinematics(), c.itineraries(), c.closures()).ok()) ++beyond;
+  }
+  // The window is real: without rolling it on, whole plans are not resolved.
+  EXPECT_GT(beyond, 5);
+}
+
+TEST(CoordinatorHorizonTest, RollingTheWindowKeepsTheFleetConflictFreeAndGetsItThere) {
+  std::mt19937 rng(17);
+  CoordinatorOptions options;
+  options.horizon_s = 20.0;
+  std::size_t robots = 0;
+  std::size_t arrived = 0;
+  std::size_t replanned = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const auto map = randomGrid(rng, 10, 7, 0.12);
+    Coordinator c(map, demoKinematics(), options);
+    const auto requests = staggered(rng, map, 10, 3.0);
+    c.coordinate(requests);
+    Time t = 0.0;
+    for (; t <= 600.0; t += 0.5 * options.horizon_s) {
+      const auto before = snapshot(c);
+      const auto result = c.advanceHorizon(t);
+      const std::string where = "trial " + std::to_string(trial) + " roll at " + std::to_string(t) + " s";
+      EXPECT_EQ(c.horizonEnd(), t + options.horizon_s) << where;
+      EXPECT_TRUE(result.conflicts_after.empty()) << where;
+      expectValidInWindow(c, where);
+      expectUntouched(c, before, result, where);
+      expectPastKept(c, before, t, where);
+      if (::testing::Test::HasFatalFailure()) return;
+      replanned += result.replanned().size();
+    }
+    // Once the window covers every arrival, the whole plans are conflict-free.
+    const auto whole = validation::validate(map, c.kinematics(), c.itineraries(), c.closures());
+    for (const auto& q : requests) {
+      ++robots;
+      const auto& it = c.itinerary(q.robot);
+      if (c.status(q.robot) == RobotStatus::Planned && it.goal() == q.goal && it.arrival < t) {
+        ++arrived;
+      }
+    }
+    if (arrived == robots) {
+      EXPECT_TRUE(whole.ok()) << "trial " << trial << ": " << whole.summary();
+    }
+  }
+  EXPECT_GT(replanned, 50u);  // the windows did meet conflicts
+  // Liveness, measured: 10 robots on ~60 stations is dense; 383 of the 400
+  // arrive (whole plans on the same fleets: 395). The rest stand (Held) in a
+  // knot that no roll unties, each retried at every roll; a later event (a
+  // removed robot, a new task) can free them. Windowed planning is not
+  // deadlock-free, and neither is the prioritized rule with whole plans.
+  EXPECT_GE(arrived * 100, robots * 95) << arrived << " of " << robots << " robots arrived";
+}
+
+TEST(CoordinatorHorizonTest, RandomEventsBetweenRollsKeepTheWindowConflictFree) {
+  std::mt19937 rng(23);
+  CoordinatorOptions options;
+  options.horizon_s = 20.0;
+  std::map<std::string, int> played;
+  for (int trial = 0; trial < 60; ++trial) {
+    const auto map = randomGrid(rng, 10, 7, 0.12);
+    Coordinator c(map, demoKinematics(), options);
+    c.coordinate(staggered(rng, map, 8, 2.0));
+    RobotId next_id = 100;
+    Time t = 0.0;
+    for (int step = 0; step < 24; ++step) {
+      const auto before = snapshot(c);
+      std::optional<EventResult> result;
+      std::string what;
+      const auto robots = c.robots();
+      std::uniform_int_distribution<int> kind(0, 4);
+      switch (kind(rng)) {
+        case 0: {  // late at the next station ahead
+          std::vector<std::pair<RobotId, StationIndex>> options_late;
+          for (const RobotId id : robots) {
+            if (c.status(id) != RobotStatus::Planned) continue;
+            const auto& visits = c.itinerary(id).visits;
+            for (std::size_t i = 1; i + 1 < visits.size(); ++i) {
+              // Reported on arrival, well inside the window (the dispatcher
+              // rolls it on before it runs out).
+              if (visits[i].t_in >= c.now() && visits[i].t_in <= c.horizonEnd() - 5.0) {
+                options_late.emplace_back(id, visits[i].station);
+                break;
+              }
+            }
+          }
+          if (options_late.empty()) break;
+          const auto [id, where] =
+              options_late[std::uniform_int_distribution<std::size_t>(0, options_late.size() - 1)(rng)];
+          what = "late " + std::to_string(id);
+          result = c.robotLate(id, where, std::uniform_real_distribution<double>(2.0, 20.0)(rng));
+          break;
+        }
+        case 1: {  // fault
+          std::vector<RobotId> candidates;
+          for (const RobotId id : robots) {
+            if (c.status(id) == RobotStatus::Planned || c.status(id) == RobotStatus::Held) candidates.push_back(id);
+          }
+          if (candidates.empty()) break;
+          const RobotId id = candidates[std::uniform_int_distribution<std::size_t>(0, candidates.size() - 1)(rng)];
+          what = "fault " + std::to_string(id);
+          result = c.robotFault(id, std::max(c.now(), t));
+          break;
+        }
+        case 2: {  // clear
+          std::vector<RobotId> candidates;
+          for (const RobotId id : robots) {
+            if (c.status(id) == RobotStatus::Faulted) candidates.push_back(id);
+          }
+          if (candidates.empty()) break;
+          const RobotId id = candidates[std::uniform_int_distribution<std::size_t>(0, candidates.size() - 1)(rng)];
+          what = "clear " + std::to_string(id);
+          result = c.faultCleared(id, std::max(c.now(), t));
+          break;
+        }
+        case 3: {  // a new request from a station nobody holds from now on
+          const Time now = std::max(c.now(), t);
+          std::vector<StationIndex> free;
+          for (StationIndex s = 0; s < map.stationCount(); ++s) {
+            const auto& holds = c.table().stationHolds(s);
+            if (std::all_of(holds.begin(), holds.end(),
+                            [&](const reservation::StationHold& h) { return h.t_out < now - 1.0; })) {
+              free.push_back(s);
+            }
+          }
+          if (free.size() < 2) break;
+          std::shuffle(free.begin(), free.end(), rng);
+          Request r;
+          r.robot = next_id++;
+          r.priority = std::uniform_int_distribution<int>(1, 9)(rng);
+          r.start = free[0];
+          r.goal = free[1];
+          r.release = now;
+          what = "request " + std::to_string(r.robot);
+          result = c.addRequest(r, now);
+          break;
+        }
+        case 4: {  // the dispatcher's tick
+          // Every half horizon, and always before the window runs out.
+          t = std::max(c.now(), std::min(t + 0.5 * options.horizon_s, c.horizonEnd() - 2.0));
+          what = "roll";
+          result = c.advanceHorizon(t);
+          break;
+        }
+      }
+      if (!result) continue;
+      ++played[what.substr(0, what.find(' '))];
+      std::string where = "trial " + std::to_string(trial) + " step " + std::to_string(step) + " (" + what +
+                          " at " + std::to_string(c.now()) + " s)";
+      for (const auto& change : result->changes) {
+        where += "\n  " + std::to_string(change.robot) + " " + toString(change.what) + " " +
+                 toString(change.strategy) + ": " + change.why;
+      }
+      EXPECT_TRUE(result->conflicts_after.empty()) << where;
+      expectValidInWindow(c, where);
+      expectUntouched(c, before, *result, where);
+      expectPastKept(c, before, c.now(), where);
+      if (::testing::Test::HasFatalFailure()) return;
+    }
+  }
+  for (const char* kind : {"late", "fault", "clear", "request", "roll"}) {
+    EXPECT_GT(played[kind], 5) << kind;
+  }
+}
+
+}  // namespace
+}  // namespace rail_planner::coordination
