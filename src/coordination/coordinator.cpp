@@ -1495,7 +1495,12 @@ struct Coordinator::State {
 
 Coordinator::Coordinator(const track::TrackMap& map, const track::Kinematics& kinematics,
                          CoordinatorOptions options)
-    : state_(std::make_unique<State>(map, kinematics, options)) {}
+    : state_(std::make_unique<State>(map, kinematics, options)) {
+  if (!(options.horizon_s > 0.0)) {
+    throw std::invalid_argument("[Coordinator] horizon_s must be > 0 (+inf for whole plans), got " +
+                                std::to_string(options.horizon_s));
+  }
+}
 Coordinator::~Coordinator() = default;
 Coordinator::Coordinator(const Coordinator& other)
     : state_(std::make_unique<State>(*other.state_)) {}
@@ -1783,7 +1788,8 @@ EventResult Coordinator::advanceHorizon(Time now) {
   EventResult result;
   result.time = now;
   s.rollWindow(now, result);
-  result.event = "planning window moved on to " + fmt(s.window_end) + " s (at " + fmt(now) + " s)";
+  result.event = s.windowed() ? "planning window moved on to " + fmt(s.window_end) + " s (at " + fmt(now) + " s)"
+                              : "no planning horizon: the time (" + fmt(now) + " s) is recorded";
   s.finish(result);
   return result;
 }

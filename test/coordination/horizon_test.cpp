@@ -5,6 +5,8 @@
 // rewritten; and rolling the window on gets the fleet to its goals.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <iostream>
 #include <map>
 #include <random>
 #include <string>
@@ -62,6 +64,15 @@ TEST(CoordinatorHorizonTest, WithoutAHorizonAdvanceHorizonOnlyRecordsTheTime) {
   EXPECT_TRUE(result.changes.empty());
   EXPECT_EQ(c.now(), 10.0);
   expectUntouched(c, before, result, "advanceHorizon without a horizon");
+}
+
+TEST(CoordinatorHorizonTest, AHorizonMustBePositive) {
+  const auto map = test::gridMap(3, 3);
+  for (const double bad : {0.0, -5.0, std::nan("")}) {
+    CoordinatorOptions options;
+    options.horizon_s = bad;
+    EXPECT_THROW(Coordinator(map, demoKinematics(), options), std::invalid_argument) << bad;
+  }
 }
 
 TEST(CoordinatorHorizonTest, CoordinateResolvesTheFirstWindowOnly) {
@@ -122,6 +133,8 @@ TEST(CoordinatorHorizonTest, RollingTheWindowKeepsTheFleetConflictFreeAndGetsItT
       EXPECT_TRUE(whole.ok()) << "trial " << trial << ": " << whole.summary();
     }
   }
+  std::cout << "[ rolling horizon ] " << replanned << " robots re-coordinated by the rolls, " << arrived
+            << " of " << robots << " robots home\n";
   EXPECT_GT(replanned, 50u);  // the windows did meet conflicts
   // Liveness, measured: 10 robots on ~60 stations is dense; 383 of the 400
   // arrive (whole plans on the same fleets: 395). The rest stand (Held) in a

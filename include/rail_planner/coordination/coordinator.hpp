@@ -232,6 +232,19 @@ struct CoordinatorOptions {
  * further hold is reserved as it is and reported in
  * EventResult::conflicts_after, never hidden).
  *
+ * Rolling horizon (CoordinatorOptions::horizon_s finite): all of the above
+ * holds for the plans cut at horizonEnd(), i.e. each plan's visits entered by
+ * then, a held robot's stand lasting until then (it is tried again at the next
+ * roll, so others may plan past it beyond the window). coordinate() resolves
+ * the first window (the earliest release + horizon_s); advanceHorizon(now)
+ * moves it on and resolves what comes into it by the same rule, in rank order:
+ * a robot that can no longer change keeps its plan, then a held robot, then
+ * the higher rank. Events do not move the window. Call advanceHorizon() more
+ * often than every horizon_s minus the notice a robot needs (every
+ * horizon_s / 2 is what the tests and the benchmark do): a roll that comes
+ * after the window has run out cannot change what lies in between, and
+ * reports it in EventResult::conflicts_after.
+ *
  * Copying a Coordinator snapshots its state (the planner is shared).
  */
 class Coordinator {
@@ -240,7 +253,8 @@ class Coordinator {
    * @param map the track (referenced; must outlive the coordinator)
    * @param kinematics the Table 1 parameters
    * @param options planner limits
-   * @throw std::invalid_argument on invalid kinematics or a segment shorter than L_a + L_n
+   * @throw std::invalid_argument on invalid kinematics, a segment shorter than L_a + L_n,
+   *        or a horizon_s that is not > 0
    */
   Coordinator(const track::TrackMap& map, const track::Kinematics& kinematics,
               CoordinatorOptions options = {});
