@@ -821,11 +821,11 @@ struct Coordinator::State {
   /// The earliest time >= `earliest` at which a robot may come into `station`
   /// and stay at least a start pass (for good when `park`: it is its goal);
   /// nullopt when the station is held for good.
-  std::optional<Time> firstFreeArrival(StationIndex station, Time earliest, bool park) const {
-    // A held robot standing there stands for good as far as anyone who cannot
-    // wait elsewhere is concerned (the window shows its stand only up to
-    // window_end: see window()).
-    if (windowed()) {
+  std::optional<Time> firstFreeArrival(StationIndex station, Time earliest, bool park,
+                                       bool held_for_good = false) const {
+    // held_for_good: a held robot standing there counts as standing for good
+    // (the window shows its stand only up to window_end, see window()).
+    if (held_for_good && windowed()) {
       for (const auto& hold : table.stationHolds(station)) {
         const auto found = robots.find(hold.robot);
         if (found == robots.end() || found->second.status != RobotStatus::Held) continue;
@@ -1046,6 +1046,38 @@ struct Coordinator::State {
   Stop stopAt(RobotRecord& r, Time t) const {
     Stop stop;
     const auto& visits = r.itinerary.visits;
+    if (t < visits.front().t_in && !r.pieces.empty()) {
+      // Still on the segment into its first station (it stopped there before
+      // and drives in at visits[0].t_in, see resume()): it stays there.
+      const timing::Itinerary piece = r.pieces.back();
+      const StationIndex next = visits.front().station;
+      const auto segment = map->findSegment(piece.visits.back().station, next);
+      Time closed_from = t;
+      for (const auto& c : table.closures()) {
+        if (c.cause == r.request.robot && c.resource == timing::Closure::Resource::Segment &&
+            segment && c.index == *segment) {
+          closed_from = std::min(closed_from, c.from);
+        }
+      }
+      if (segment) {
+        timing::Closure c;
+        c.resource = timing::Closure::Resource::Segment;
+        c.index = *segment;
+        c.from = closed_from;
+        c.cause = r.request.robot;
+        stop.closures.push_back(c);
+        r.pieces.pop_back();
+        stop.itinerary = piece;
+        r.stopped_on_segment = true;
+        r.stop_next = next;
+        r.stop_segment = *segment;
+        r.stop_remaining = visits.front().t_in - t;
+        r.stop_time = t;
+        r.stop_closure_from = closed_from;
+        r.intended_route = r.itinerary.route();
+        return stop;
+      }
+    }
     const auto spans = internal::deriveSpans(*map, model, r.itinerary);
     std::size_t k = 0;
     for (std::size_t i = 0; i < visits.size(); ++i) {
@@ -1135,6 +1167,7 @@ struct Coordinator::State {
               EventResult* result) {
     const Time arrival_before = r.itinerary.arrival;
     Stop stop = stopAt(r, t);
+    table.removeClosures(r.request.robot);  // a stop on a segment before: its closure is redone
     r.itinerary = stop.itinerary;
     r.status = RobotStatus::Stranded;
     r.strategy = Strategy::Forced;
@@ -1195,6 +1228,21 @@ struct Coordinator::State {
     std::sort(held.begin(), held.end(),
               [&](RobotId a, RobotId b) { return rank(a) < rank(b); });
     for (const RobotId id : held) retry(robots.at(id), t, result);
+    // Then the robots stopped on a segment before a station that was held for
+    // good: once it is free (its holder moved on), they carry on.
+    if (result == nullptr) return;
+    std::vector<RobotId> stuck;
+    for (const auto& [id, r] : robots) {
+      if (r.status != RobotStatus::Stranded || r.stranded_by != -1 || !r.stopped_on_segment) continue;
+      if (firstFreeArrival(r.stop_next, t + r.stop_remaining, r.stop_next == r.request.goal, true)) {
+        stuck.push_back(id);
+      }
+    }
+    for (const RobotId id : stuck) {
+      RobotRecord& r = robots.at(id);
+      table.removeClosures(id);
+      resume(r, t, *result, "station " + sid(r.stop_next) + " ahead is free again", true);
+    }
   }
 
   void retry(RobotRecord& r, Time t, EventResult* result) {
@@ -1318,8 +1366,10 @@ struct Coordinator::State {
     } else {
       // It drives on into the station it was heading for, once that is free;
       // until its rear is in that zone the segment stays closed for others.
-      const auto free_at =
-          firstFreeArrival(r.stop_next, now + r.stop_remaining, r.stop_next == r.request.goal);
+      // A robot that has stood on the segment through a fault cannot wait
+      // there for a held robot ahead to be retried at the next roll.
+      const auto free_at = firstFreeArrival(r.stop_next, now + r.stop_remaining,
+                                            r.stop_next == r.request.goal, /*held_for_good=*/true);
       if (!free_at) {
         const timing::Itinerary piece = r.itinerary;
         stuckOnSegment(r, piece, r.stop_segment, r.stop_next, r.stop_time, r.stop_closure_from,
@@ -1694,6 +1744,7 @@ EventResult Coordinator::robotFault(RobotId robot, Time now) {
     return result;
   }
   State::Stop stop = s.stopAt(x, now);
+  s.table.removeClosures(robot);  // a stop on a segment before: its closure is redone
   x.itinerary = stop.itinerary;
   x.status = RobotStatus::Faulted;
   x.priority = 0;

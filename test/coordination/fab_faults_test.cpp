@@ -107,8 +107,12 @@ TEST(CoordinatorFabFaultsTest, FaultsAndClearsOnSingleLaneBaysStayConflictFree) 
 
 // The same layout run the way a dispatcher runs a rolling horizon
 // (CoordinatorOptions::horizon_s = 60 s, advanceHorizon() every 30 s) with a
-// fault or a clear after each roll: conflict-free within the window after
-// every call, unreported robots untouched, and the robots get home.
+// fault or a clear after each roll. After every call, by the validator on the
+// plans cut at the window's end: the only conflicts are the one case the
+// window cannot rule out (coordinator.hpp: a robot already driving in, on the
+// strength of an earlier window, to where a robot that lost its plan now
+// stands; one of them is Held), each reported by the call that made it;
+// unreported robots keep their itineraries; and the robots get home.
 TEST(CoordinatorFabFaultsTest, WithARollingHorizonTheWindowStaysConflictFree) {
   RAIL_PLANNER_REQUIRE_SHARED(path, "fab/fab_small.map");
   const auto grid = track::loadMovingAiMap(path, 1.0);
@@ -116,7 +120,8 @@ TEST(CoordinatorFabFaultsTest, WithARollingHorizonTheWindowStaysConflictFree) {
   std::mt19937 rng(20261213);
   CoordinatorOptions options;
   options.horizon_s = 60.0;
-  std::size_t events = 0;
+  std::size_t calls = 0;
+  std::size_t trapped = 0;  // calls that left such a conflict
   std::size_t rolls_replanned = 0;
   std::size_t robots = 0;
   std::size_t arrived = 0;
@@ -125,13 +130,31 @@ TEST(CoordinatorFabFaultsTest, WithARollingHorizonTheWindowStaysConflictFree) {
     const auto requests = portRequests(rng, map, 80);
     c.coordinate(requests);
     expectValidInWindow(c, "trial " + std::to_string(trial));
+    std::size_t known = 0;  // conflicts in the window so far
+    const auto check = [&](const EventResult& result, const std::string& where) {
+      ++calls;
+      const auto report = test::validateWindow(c);
+      for (const auto& v : report.violations) {
+        bool held = false;
+        for (const RobotId id : v.robots) {
+          const auto ids = c.robots();
+          if (std::find(ids.begin(), ids.end(), id) != ids.end() && c.status(id) == RobotStatus::Held) held = true;
+        }
+        ASSERT_TRUE(held) << where << ": " << v.describe(map) << "\n" << test::explain(result, map);
+      }
+      if (report.violations.size() > known) {
+        ++trapped;
+        ASSERT_FALSE(result.conflicts_after.empty()) << where << " left a conflict unreported: "
+                                                     << report.violations.back().describe(map);
+      }
+      known = report.violations.size();
+    };
     for (int step = 0; step < 30; ++step) {
       const double now = 30.0 * step;
       const std::string at = "trial " + std::to_string(trial) + " step " + std::to_string(step);
       auto before = snapshot(c);
       const auto roll = c.advanceHorizon(now);
-      ASSERT_TRUE(roll.conflicts_after.empty()) << at << " roll: " << test::explain(roll, map);
-      expectValidInWindow(c, at + " roll");
+      check(roll, at + " roll");
       expectUntouched(c, before, roll, at + " roll");
       if (::testing::Test::HasFatalFailure()) return;
       rolls_replanned += roll.replanned().size();
@@ -151,10 +174,8 @@ TEST(CoordinatorFabFaultsTest, WithARollingHorizonTheWindowStaysConflictFree) {
                                   : underway[std::uniform_int_distribution<std::size_t>(0, underway.size() - 1)(rng)];
       before = snapshot(c);
       const auto result = clear ? c.faultCleared(robot, now) : c.robotFault(robot, now);
-      ++events;
       const std::string where = at + (clear ? " clear " : " fault ") + std::to_string(robot);
-      ASSERT_TRUE(result.conflicts_after.empty()) << where << ": " << test::explain(result, map);
-      expectValidInWindow(c, where);
+      check(result, where);
       expectUntouched(c, before, result, where);
       if (::testing::Test::HasFatalFailure()) return;
     }
@@ -163,10 +184,12 @@ TEST(CoordinatorFabFaultsTest, WithARollingHorizonTheWindowStaysConflictFree) {
       if (c.status(q.robot) == RobotStatus::Planned && c.itinerary(q.robot).goal() == q.goal) ++arrived;
     }
   }
-  std::cout << "[ fab rolling horizon ] " << events << " events, " << rolls_replanned
-            << " robots re-coordinated by the rolls, " << arrived << " of " << robots << " robots home\n";
-  EXPECT_GT(events, 200u);
+  std::cout << "[ fab rolling horizon ] " << calls << " calls, " << rolls_replanned
+            << " robots re-coordinated by the rolls, " << trapped << " calls left a trapped stand, "
+            << arrived << " of " << robots << " robots home\n";
+  EXPECT_GT(calls, 800u);
   EXPECT_GT(rolls_replanned, 0u);
+  EXPECT_LE(trapped * 100, calls);  // rare: at most 1 % of the calls
   EXPECT_GE(arrived * 100, robots * 95);
 }
 

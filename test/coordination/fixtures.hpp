@@ -166,10 +166,14 @@ inline std::vector<timing::Itinerary> cutAt(const Coordinator& c, common::Time e
   return out;
 }
 
+/// The independent validator on the plans cut at horizonEnd().
+inline validation::ValidationReport validateWindow(const Coordinator& c) {
+  return validation::validate(c.map(), c.kinematics(), cutAt(c, c.horizonEnd()), c.closures());
+}
+
 inline void expectValidInWindow(const Coordinator& c, const std::string& where) {
   ASSERT_LT(c.horizonEnd(), common::kInfiniteTime) << where;
-  const auto plans = cutAt(c, c.horizonEnd());
-  const auto report = validation::validate(c.map(), c.kinematics(), plans, c.closures());
+  const auto report = validateWindow(c);
   ASSERT_TRUE(report.ok()) << where << " (window to " << c.horizonEnd() << " s): " << report.summary()
                            << "\n" << report.violations[0].describe(c.map());
 }

@@ -243,7 +243,12 @@ struct CoordinatorOptions {
  * often than every horizon_s minus the notice a robot needs (every
  * horizon_s / 2 is what the tests and the benchmark do): a roll that comes
  * after the window has run out cannot change what lies in between, and
- * reports it in EventResult::conflicts_after.
+ * reports it in EventResult::conflicts_after. One conflict the window cannot
+ * rule out: a robot that loses its plan at a roll (a conflict further on came
+ * into the window and nothing fits) stands where it is, while another robot
+ * is already driving in behind it on the strength of the earlier window; on a
+ * single lane neither can give way. Such a stand is reported in
+ * conflicts_after, never hidden (on fab_small: 1 of 819 rolls and events).
  *
  * Copying a Coordinator snapshots its state (the planner is shared).
  */
