@@ -4,15 +4,25 @@
 //  * BM_Late:  a robot underway is late by 20 s at the next station ahead;
 //  * BM_Fault: a robot underway breaks down where it is (its station or
 //    segment closed), everyone crossing it re-coordinated.
-// Fleets of 100 and 1,000 robots between load ports (the spur cells),
-// coordinated once (not timed), in two traffic patterns: "stream", one task
-// released per second (DESIGN.md: tasks arriving every second), and "burst",
-// every robot released at 0 s (a jam: the worst case). Each iteration applies
-// one event to a fresh copy of the coordinated state (the copy is not timed:
-// manual time covers the event call only), at half way through the event
-// robot's trip; the event's robot changes from one iteration to the next.
-// Counters: the median, 99th percentile and maximum of the event times over
-// the iterations (ms) and the mean number of robots the event re-coordinated.
+// Fleets of 100 and 1,000 robots between load ports (the spur cells), in two
+// traffic patterns: "stream", one task released per second (DESIGN.md: tasks
+// arriving every second), and "burst", every robot released at 0 s (a jam:
+// the worst case). Two ways of coordinating:
+//  * whole plans (horizon_s 0): coordinated once, conflict-free to the end;
+//    the event comes half way through the event robot's trip;
+//  * rolling horizon (horizon_s > 0, CoordinatorOptions::horizon_s): the
+//    fleet is run the way a dispatcher runs it, advanceHorizon() every
+//    horizon_s / 2 from 0 s to the event time T (half the release period for
+//    a stream, 120 s for a burst), and the event comes at T to a robot
+//    underway then. The rolls are not timed per event but reported
+//    (roll_mean_ms, roll_max_ms: what the periodic tick costs).
+// Each iteration applies one event to a fresh copy of the coordinated state
+// (the copy is not timed: manual time covers the event call only); the
+// event's robot changes from one iteration to the next. Counters: the median,
+// 99th percentile and maximum of the event times over the iterations (ms) and
+// the mean number of robots the event re-coordinated; held_at_event (robots
+// standing without a plan when the events come) and, rolling,
+// rolls_left_conflicts (what the rolls reported left: trapped stands).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -22,6 +32,7 @@
 #include <memory>
 #include <numeric>
 #include <random>
+#include <tuple>
 
 #include "rail_planner/coordination/coordinator.hpp"
 #include "rail_planner/track/moving_ai_loader.hpp"
@@ -34,14 +45,17 @@ using Clock = std::chrono::steady_clock;
 struct Fleet {
   track::MovingAiMap grid;
   std::unique_ptr<coordination::Coordinator> coordinator;
-  std::vector<std::pair<common::RobotId, common::Time>> events;  // robot, half way through its trip
+  std::vector<std::pair<common::RobotId, common::Time>> events;  // robot, when
   double coordinate_s = 0.0;
   std::size_t decisions = 0;
+  std::vector<double> rolls_ms;  // rolling horizon: each advanceHorizon() up to the event time
+  std::size_t rolls_left = 0;    // conflicts the rolls reported left (trapped stands)
+  std::size_t held = 0;          // robots standing without a plan at the event time
 };
 
-const Fleet* fleet(std::size_t robots, double spacing_s) {
-  static std::map<std::pair<std::size_t, double>, std::unique_ptr<Fleet>> fleets;
-  auto& slot = fleets[{robots, spacing_s}];
+const Fleet* fleet(std::size_t robots, double spacing_s, double horizon_s) {
+  static std::map<std::tuple<std::size_t, double, double>, std::unique_ptr<Fleet>> fleets;
+  auto& slot = fleets[{robots, spacing_s, horizon_s}];
   if (slot) return slot.get();
   const std::string path = std::string(SHARED_DATA_DIR) + "/fab/fab20k.map";
   if (!std::filesystem::exists(path)) return nullptr;
@@ -64,15 +78,35 @@ const Fleet* fleet(std::size_t robots, double spacing_s) {
     r.release = spacing_s * static_cast<double>(i);
     requests.push_back(r);
   }
-  f->coordinator = std::make_unique<coordination::Coordinator>(map, track::Kinematics{});
+  coordination::CoordinatorOptions options;
+  const bool rolling = horizon_s > 0.0;
+  if (rolling) options.horizon_s = horizon_s;
+  f->coordinator = std::make_unique<coordination::Coordinator>(map, track::Kinematics{}, options);
   const auto t0 = Clock::now();
   const auto report = f->coordinator->coordinate(requests);
   f->coordinate_s = std::chrono::duration<double>(Clock::now() - t0).count();
   f->decisions = report.decisions.size();
+  // Rolling horizon: run the dispatcher's tick up to the event time.
+  const double event_time = spacing_s > 0.0 ? 0.5 * spacing_s * static_cast<double>(robots) : 120.0;
+  if (rolling) {
+    for (double t = 0.0; t <= event_time; t += 0.5 * horizon_s) {
+      const auto r0 = Clock::now();
+      const auto roll = f->coordinator->advanceHorizon(t);
+      f->rolls_ms.push_back(1e3 * std::chrono::duration<double>(Clock::now() - r0).count());
+      f->rolls_left += roll.conflicts_after.size();
+    }
+  }
+  for (const auto id : f->coordinator->robots()) {
+    if (f->coordinator->status(id) == coordination::RobotStatus::Held) ++f->held;
+  }
   for (const auto id : f->coordinator->robots()) {
     const auto& it = f->coordinator->itinerary(id);
     if (f->coordinator->status(id) != coordination::RobotStatus::Planned || it.visits.size() < 4) continue;
-    f->events.emplace_back(id, 0.5 * (it.visits.front().t_out + it.arrival));
+    if (!rolling) {
+      f->events.emplace_back(id, 0.5 * (it.visits.front().t_out + it.arrival));
+    } else if (it.visits.front().t_out < event_time && it.visits[it.visits.size() - 2].t_in >= event_time) {
+      f->events.emplace_back(id, event_time);
+    }
   }
   std::shuffle(f->events.begin(), f->events.end(), random);
   slot = std::move(f);
@@ -92,7 +126,8 @@ enum class Event { Late, Fault };
 
 void recoordinate(benchmark::State& state, Event event) {
   const Fleet* f = fleet(static_cast<std::size_t>(state.range(0)),
-                        static_cast<double>(state.range(1)) / 1000.0);
+                        static_cast<double>(state.range(1)) / 1000.0,
+                        static_cast<double>(state.range(2)));
   if (f == nullptr) {
     state.SkipWithError("absent: ../shared/data/fab/fab20k.map");
     return;
@@ -109,9 +144,11 @@ void recoordinate(benchmark::State& state, Event event) {
     const auto [robot, when] = f->events[k++ % f->events.size()];
     common::StationIndex where = common::kNoStation;
     if (event == Event::Late) {
-      for (const auto& visit : copy.itinerary(robot).visits) {
-        if (visit.t_in >= when) {
-          where = visit.station;
+      // The first station ahead, before the goal.
+      const auto& visits = copy.itinerary(robot).visits;
+      for (std::size_t i = 0; i + 1 < visits.size(); ++i) {
+        if (visits[i].t_in >= when) {
+          where = visits[i].station;
           break;
         }
       }
@@ -134,20 +171,31 @@ void recoordinate(benchmark::State& state, Event event) {
       times_ms.empty() ? 0.0 : static_cast<double>(replanned) / static_cast<double>(times_ms.size());
   state.counters["robots"] = static_cast<double>(f->coordinator->robots().size());
   state.counters["coordinate_s"] = f->coordinate_s;
+  if (!f->rolls_ms.empty()) {
+    state.counters["roll_mean_ms"] =
+        std::accumulate(f->rolls_ms.begin(), f->rolls_ms.end(), 0.0) / static_cast<double>(f->rolls_ms.size());
+    state.counters["roll_max_ms"] = percentile(f->rolls_ms, 1.0);
+    state.counters["rolls_left_conflicts"] = static_cast<double>(f->rolls_left);
+  }
+  state.counters["held_at_event"] = static_cast<double>(f->held);
 }
 
 void BM_Late(benchmark::State& state) { recoordinate(state, Event::Late); }
 void BM_Fault(benchmark::State& state) { recoordinate(state, Event::Fault); }
 
-// Args: robots, release spacing in ms (1000: stream, 0: burst). 100 events
-// per 100-robot setting, 20 per 1,000-robot one (an event there can
-// re-coordinate hundreds of robots for tens of seconds; with 20 events the
-// p99 is close to the worst).
-#define RAIL_PLANNER_EVENT_BENCH(name)                                                        \
-  BENCHMARK(name)->ArgNames({"robots", "spacing_ms"})->Args({100, 1000})->Args({100, 0})      \
-      ->Iterations(100)->UseManualTime()->Unit(benchmark::kMillisecond);                     \
-  BENCHMARK(name)->ArgNames({"robots", "spacing_ms"})->Args({1000, 1000})                    \
-      ->Iterations(20)->UseManualTime()->Unit(benchmark::kMillisecond)
+// Args: robots, release spacing in ms (1000: stream, 0: burst), horizon in s
+// (0: whole plans). 100 events per 100-robot setting and per rolling-horizon
+// setting; 20 per 1,000-robot whole-plan one (an event there can re-coordinate
+// hundreds of robots for tens of seconds; with 20 events the p99 is close to
+// the worst).
+#define RAIL_PLANNER_EVENT_BENCH(name)                                                         \
+  BENCHMARK(name)->ArgNames({"robots", "spacing_ms", "horizon_s"})->Args({100, 1000, 0})      \
+      ->Args({100, 0, 0})->Iterations(100)->UseManualTime()->Unit(benchmark::kMillisecond);   \
+  BENCHMARK(name)->ArgNames({"robots", "spacing_ms", "horizon_s"})->Args({1000, 1000, 0})     \
+      ->Iterations(20)->UseManualTime()->Unit(benchmark::kMillisecond);                       \
+  BENCHMARK(name)->ArgNames({"robots", "spacing_ms", "horizon_s"})->Args({100, 1000, 60})     \
+      ->Args({1000, 1000, 60})->Args({1000, 0, 60})->Iterations(100)->UseManualTime()         \
+      ->Unit(benchmark::kMillisecond)
 RAIL_PLANNER_EVENT_BENCH(BM_Late);
 RAIL_PLANNER_EVENT_BENCH(BM_Fault);
 
