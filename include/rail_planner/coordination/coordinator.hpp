@@ -162,7 +162,7 @@ struct CoordinatorOptions {
   /// advanceHorizon() time + horizon_s; each robot plans against the others'
   /// plans up to there and the free track beyond. The caller moves the window
   /// on with advanceHorizon(now), more often than horizon_s minus the notice
-  /// a robot needs (the simulator and the benchmark: every horizon_s / 2).
+  /// a robot needs (the tests and the benchmark: every horizon_s / 2).
   /// Searches and the cascade of an event then scale with the window, not the
   /// plans' length; the price is that plans beyond the window may still
   /// conflict (they are resolved when the window reaches them) and arrivals
