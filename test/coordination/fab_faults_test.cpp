@@ -48,6 +48,20 @@ std::vector<Request> portRequests(std::mt19937& rng, const track::TrackMap& map,
   return requests;
 }
 
+/// The robots that may fault at `now` (on their way) and those that may be cleared.
+std::pair<std::vector<RobotId>, std::vector<RobotId>> underwayAndFaulted(const Coordinator& c, double now) {
+  std::vector<RobotId> underway;
+  std::vector<RobotId> faulted;
+  for (const RobotId id : c.robots()) {
+    const auto& it = c.itinerary(id);
+    if (c.status(id) == RobotStatus::Faulted) faulted.push_back(id);
+    if (c.status(id) == RobotStatus::Planned && it.visits.front().t_out < now && it.arrival > now) {
+      underway.push_back(id);
+    }
+  }
+  return {underway, faulted};
+}
+
 std::string validate(const Coordinator& c) {
   const auto report = validation::validate(c.map(), c.kinematics(), c.itineraries(), c.closures());
   if (report.ok()) return "";
@@ -70,15 +84,7 @@ TEST(CoordinatorFabFaultsTest, FaultsAndClearsOnSingleLaneBaysStayConflictFree) 
     double now = 10.0;
     for (int step = 0; step < 8; ++step) {
       now += std::uniform_real_distribution<double>(5.0, 30.0)(rng);
-      std::vector<RobotId> underway;
-      std::vector<RobotId> faulted;
-      for (const RobotId id : c.robots()) {
-        const auto& it = c.itinerary(id);
-        if (c.status(id) == RobotStatus::Faulted) faulted.push_back(id);
-        if (c.status(id) == RobotStatus::Planned && it.visits.front().t_out < now && it.arrival > now) {
-          underway.push_back(id);
-        }
-      }
+      const auto [underway, faulted] = underwayAndFaulted(c, now);
       const auto before = snapshot(c);
       const bool clear = !faulted.empty() && (underway.empty() || step % 3 == 2);
       if (!clear && underway.empty()) continue;
@@ -159,15 +165,7 @@ TEST(CoordinatorFabFaultsTest, WithARollingHorizonTheWindowStaysConflictFree) {
       if (::testing::Test::HasFatalFailure()) return;
       rolls_replanned += roll.replanned().size();
       if (step >= 20) continue;  // the last rolls only let the fleet get home
-      std::vector<RobotId> underway;
-      std::vector<RobotId> faulted;
-      for (const RobotId id : c.robots()) {
-        const auto& it = c.itinerary(id);
-        if (c.status(id) == RobotStatus::Faulted) faulted.push_back(id);
-        if (c.status(id) == RobotStatus::Planned && it.visits.front().t_out < now && it.arrival > now) {
-          underway.push_back(id);
-        }
-      }
+      const auto [underway, faulted] = underwayAndFaulted(c, now);
       const bool clear = !faulted.empty() && (underway.empty() || step % 2 == 1 || step >= 16);
       if (!clear && underway.empty()) continue;
       const RobotId robot = clear ? faulted.front()

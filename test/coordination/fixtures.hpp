@@ -189,4 +189,17 @@ inline std::string explain(const EventResult& result, const track::TrackMap& map
   return out;
 }
 
+/// The stations nobody holds from `now` − 1 s on (where a new request may start).
+inline std::vector<common::StationIndex> stationsFreeFrom(const Coordinator& c, common::Time now) {
+  std::vector<common::StationIndex> free;
+  for (common::StationIndex s = 0; s < c.map().stationCount(); ++s) {
+    const auto& holds = c.table().stationHolds(s);
+    if (std::all_of(holds.begin(), holds.end(),
+                    [&](const reservation::StationHold& h) { return h.t_out < now - 1.0; })) {
+      free.push_back(s);
+    }
+  }
+  return free;
+}
+
 }  // namespace rail_planner::coordination::test

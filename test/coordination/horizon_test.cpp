@@ -207,14 +207,7 @@ TEST(CoordinatorHorizonTest, RandomEventsBetweenRollsKeepTheWindowConflictFree) 
         }
         case 3: {  // a new request from a station nobody holds from now on
           const Time now = std::max(c.now(), t);
-          std::vector<StationIndex> free;
-          for (StationIndex s = 0; s < map.stationCount(); ++s) {
-            const auto& holds = c.table().stationHolds(s);
-            if (std::all_of(holds.begin(), holds.end(),
-                            [&](const reservation::StationHold& h) { return h.t_out < now - 1.0; })) {
-              free.push_back(s);
-            }
-          }
+          std::vector<StationIndex> free = test::stationsFreeFrom(c, now);
           if (free.size() < 2) break;
           std::shuffle(free.begin(), free.end(), rng);
           Request r;
