@@ -108,17 +108,11 @@ TEST(CoordinatorEventsTest, RandomEventSequencesKeepTheFleetConflictFree) {
         }
         case 3: {  // a new request from a station nobody holds from now on
           const double now = base + std::uniform_real_distribution<double>(0.0, 10.0)(rng);
-          std::vector<StationIndex> free = test::stationsFreeFrom(c, now);
-          if (free.size() < 2) break;
-          std::shuffle(free.begin(), free.end(), rng);
-          Request r;
-          r.robot = next_id++;
-          r.priority = std::uniform_int_distribution<int>(1, 9)(rng);
-          r.start = free[0];
-          r.goal = free[1];
-          r.release = now;
-          what = "request " + std::to_string(r.robot);
-          result = c.addRequest(r, now);
+          const auto r = test::newRequestAt(rng, c, now, next_id);
+          if (!r) break;
+          ++next_id;
+          what = "request " + std::to_string(r->robot);
+          result = c.addRequest(*r, now);
           break;
         }
         case 4: {  // remove

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <random>
 #include <set>
 #include <string>
@@ -189,6 +190,11 @@ inline std::string explain(const EventResult& result, const track::TrackMap& map
   return out;
 }
 
+/// A new robot `id` released at `now` between two stations nobody holds from
+/// then on, random priority 1–9; nullopt when fewer than two are free.
+inline std::optional<Request> newRequestAt(std::mt19937& rng, const Coordinator& c, common::Time now,
+                                           common::RobotId id);
+
 /// The stations nobody holds from `now` − 1 s on (where a new request may start).
 inline std::vector<common::StationIndex> stationsFreeFrom(const Coordinator& c, common::Time now) {
   std::vector<common::StationIndex> free;
@@ -200,6 +206,20 @@ inline std::vector<common::StationIndex> stationsFreeFrom(const Coordinator& c, 
     }
   }
   return free;
+}
+
+inline std::optional<Request> newRequestAt(std::mt19937& rng, const Coordinator& c, common::Time now,
+                                           common::RobotId id) {
+  std::vector<common::StationIndex> free = stationsFreeFrom(c, now);
+  if (free.size() < 2) return std::nullopt;
+  std::shuffle(free.begin(), free.end(), rng);
+  Request r;
+  r.robot = id;
+  r.priority = std::uniform_int_distribution<int>(1, 9)(rng);
+  r.start = free[0];
+  r.goal = free[1];
+  r.release = now;
+  return r;
 }
 
 }  // namespace rail_planner::coordination::test

@@ -207,17 +207,11 @@ TEST(CoordinatorHorizonTest, RandomEventsBetweenRollsKeepTheWindowConflictFree) 
         }
         case 3: {  // a new request from a station nobody holds from now on
           const Time now = std::max(c.now(), t);
-          std::vector<StationIndex> free = test::stationsFreeFrom(c, now);
-          if (free.size() < 2) break;
-          std::shuffle(free.begin(), free.end(), rng);
-          Request r;
-          r.robot = next_id++;
-          r.priority = std::uniform_int_distribution<int>(1, 9)(rng);
-          r.start = free[0];
-          r.goal = free[1];
-          r.release = now;
-          what = "request " + std::to_string(r.robot);
-          result = c.addRequest(r, now);
+          const auto r = test::newRequestAt(rng, c, now, next_id);
+          if (!r) break;
+          ++next_id;
+          what = "request " + std::to_string(r->robot);
+          result = c.addRequest(*r, now);
           break;
         }
         case 4: {  // the dispatcher's tick
