@@ -241,6 +241,12 @@ struct Coordinator::State {
                       : detector.conflictsWith(itinerary, table);
   }
 
+  /// Whether two plans conflict, within the window.
+  bool plansMeet(const timing::Itinerary& a, const timing::Itinerary& b) const {
+    return windowed() ? !detector.detect({window(a), window(b)}).empty()
+                      : !detector.detect({a, b}).empty();
+  }
+
   /// The ConflictDetector over a set of plans, within the window.
   std::vector<Conflict> detectAll(std::vector<timing::Itinerary> itineraries) const {
     if (windowed()) {
@@ -633,10 +639,17 @@ struct Coordinator::State {
     r.intended_route = chosen.route();
     reserve(r.itinerary);
     if (decisions) decisions->push_back(decision);
+    recordChange(result, r, was_held ? RobotChange::What::Resumed : RobotChange::What::Replanned, why,
+                 decision, arrival_before);
+  }
+
+  /// Records (when asked for) that a decision gave the robot its current itinerary.
+  static void recordChange(EventResult* result, const RobotRecord& r, RobotChange::What what,
+                           const std::string& why, const Decision& decision, Time arrival_before) {
     if (!result) return;
     RobotChange change;
     change.robot = r.request.robot;
-    change.what = was_held ? RobotChange::What::Resumed : RobotChange::What::Replanned;
+    change.what = what;
     change.why = why;
     change.strategy = decision.chosen;
     change.arrival_before = arrival_before;
@@ -716,7 +729,7 @@ struct Coordinator::State {
         const auto found = robots.find(c.robots[i]);
         if (found == robots.end()) continue;
         const RobotRecord& o = found->second;
-        unavoidable = o.fixed() || (!initial && !detector.detect({window(r.itinerary), window(committed(o, t))}).empty());
+        unavoidable = o.fixed() || (!initial && plansMeet(r.itinerary, committed(o, t)));
       }
       if (!unavoidable) continue;
       if (auto away = evade(r, anchor, false)) {
@@ -981,17 +994,8 @@ struct Coordinator::State {
     r.strategy = r.status == RobotStatus::Held ? Strategy::Hold : decision.chosen;
     if (r.status == RobotStatus::Planned) r.intended_route = chosen.route();
     reserve(r.itinerary);
-    if (result) {
-      RobotChange change;
-      change.robot = id;
-      change.what = r.status == RobotStatus::Held ? RobotChange::What::Held : RobotChange::What::Replanned;
-      change.why = why;
-      change.strategy = decision.chosen;
-      change.arrival_before = arrival_before;
-      change.arrival_after = r.itinerary.arrival;
-      change.decision = decision;
-      upsertChange(*result, change);
-    }
+    recordChange(result, r, r.status == RobotStatus::Held ? RobotChange::What::Held : RobotChange::What::Replanned,
+                 why, decision, arrival_before);
   }
 
   std::string describeConflict(RobotId id, const Conflict& c) const {
@@ -1046,37 +1050,36 @@ struct Coordinator::State {
   Stop stopAt(RobotRecord& r, Time t) const {
     Stop stop;
     const auto& visits = r.itinerary.visits;
-    if (t < visits.front().t_in && !r.pieces.empty()) {
+    const auto waiting_on = t < visits.front().t_in && !r.pieces.empty()
+                                ? map->findSegment(r.pieces.back().visits.back().station, visits.front().station)
+                                : std::nullopt;
+    if (waiting_on) {
       // Still on the segment into its first station (it stopped there before
-      // and drives in at visits[0].t_in, see resume()): it stays there.
-      const timing::Itinerary piece = r.pieces.back();
-      const StationIndex next = visits.front().station;
-      const auto segment = map->findSegment(piece.visits.back().station, next);
+      // and drives in at visits[0].t_in, see resume()): it stays there, the
+      // segment closed from when it first was.
       Time closed_from = t;
       for (const auto& c : table.closures()) {
         if (c.cause == r.request.robot && c.resource == timing::Closure::Resource::Segment &&
-            segment && c.index == *segment) {
+            c.index == *waiting_on) {
           closed_from = std::min(closed_from, c.from);
         }
       }
-      if (segment) {
-        timing::Closure c;
-        c.resource = timing::Closure::Resource::Segment;
-        c.index = *segment;
-        c.from = closed_from;
-        c.cause = r.request.robot;
-        stop.closures.push_back(c);
-        r.pieces.pop_back();
-        stop.itinerary = piece;
-        r.stopped_on_segment = true;
-        r.stop_next = next;
-        r.stop_segment = *segment;
-        r.stop_remaining = visits.front().t_in - t;
-        r.stop_time = t;
-        r.stop_closure_from = closed_from;
-        r.intended_route = r.itinerary.route();
-        return stop;
-      }
+      timing::Closure c;
+      c.resource = timing::Closure::Resource::Segment;
+      c.index = *waiting_on;
+      c.from = closed_from;
+      c.cause = r.request.robot;
+      stop.closures.push_back(c);
+      stop.itinerary = r.pieces.back();
+      r.pieces.pop_back();
+      r.stopped_on_segment = true;
+      r.stop_next = visits.front().station;
+      r.stop_segment = *waiting_on;
+      r.stop_remaining = visits.front().t_in - t;
+      r.stop_time = t;
+      r.stop_closure_from = closed_from;
+      r.intended_route = r.itinerary.route();
+      return stop;
     }
     const auto spans = internal::deriveSpans(*map, model, r.itinerary);
     std::size_t k = 0;
@@ -1307,8 +1310,8 @@ struct Coordinator::State {
     // parked there, driving in), then a held robot, then the higher rank.
     const auto wins = [&](const RobotRecord& o, const RobotRecord& r) {
       if (o.fixed()) return true;
-      if (!detector.detect({window(r.itinerary), window(committed(o, t))}).empty()) return true;
-      if (!detector.detect({window(o.itinerary), window(committed(r, t))}).empty()) return false;
+      if (plansMeet(r.itinerary, committed(o, t))) return true;
+      if (plansMeet(o.itinerary, committed(r, t))) return false;
       const bool o_held = o.status == RobotStatus::Held;
       const bool r_held = r.status == RobotStatus::Held;
       if (o_held != r_held) return o_held;
@@ -1499,7 +1502,7 @@ struct Coordinator::State {
         involve(o.request.robot);
         if (queue.count(rank(o))) continue;  // it changes anyway
         if (o.fixed() || o.status == RobotStatus::Held || rank(o) < rank(x) ||
-            !detector.detect({window(tentative), window(committed(o, t))}).empty()) {
+            plansMeet(tentative, committed(o, t))) {
           other_wins = true;
         } else {
           lower.emplace_back(o.request.robot, c);

@@ -85,25 +85,17 @@ TEST(CoordinatorEventsTest, RandomEventSequencesKeepTheFleetConflictFree) {
           break;
         }
         case 1: {  // fault
-          std::vector<RobotId> options;
-          for (const RobotId id : robots) {
-            if (c.status(id) == RobotStatus::Planned || c.status(id) == RobotStatus::Held) options.push_back(id);
-          }
-          if (options.empty()) break;
-          const RobotId id = options[std::uniform_int_distribution<std::size_t>(0, options.size() - 1)(rng)];
-          what = "fault " + std::to_string(id);
-          result = c.robotFault(id, base + std::uniform_real_distribution<double>(0.0, 25.0)(rng));
+          const auto id = test::randomRobot(rng, c, {RobotStatus::Planned, RobotStatus::Held});
+          if (!id) break;
+          what = "fault " + std::to_string(*id);
+          result = c.robotFault(*id, base + std::uniform_real_distribution<double>(0.0, 25.0)(rng));
           break;
         }
         case 2: {  // clear
-          std::vector<RobotId> options;
-          for (const RobotId id : robots) {
-            if (c.status(id) == RobotStatus::Faulted) options.push_back(id);
-          }
-          if (options.empty()) break;
-          const RobotId id = options[std::uniform_int_distribution<std::size_t>(0, options.size() - 1)(rng)];
-          what = "clear " + std::to_string(id);
-          result = c.faultCleared(id, base + std::uniform_real_distribution<double>(5.0, 40.0)(rng));
+          const auto id = test::randomRobot(rng, c, {RobotStatus::Faulted});
+          if (!id) break;
+          what = "clear " + std::to_string(*id);
+          result = c.faultCleared(*id, base + std::uniform_real_distribution<double>(5.0, 40.0)(rng));
           break;
         }
         case 3: {  // a new request from a station nobody holds from now on

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <initializer_list>
 #include <map>
 #include <optional>
 #include <random>
@@ -190,11 +191,6 @@ inline std::string explain(const EventResult& result, const track::TrackMap& map
   return out;
 }
 
-/// A new robot `id` released at `now` between two stations nobody holds from
-/// then on, random priority 1–9; nullopt when fewer than two are free.
-inline std::optional<Request> newRequestAt(std::mt19937& rng, const Coordinator& c, common::Time now,
-                                           common::RobotId id);
-
 /// The stations nobody holds from `now` − 1 s on (where a new request may start).
 inline std::vector<common::StationIndex> stationsFreeFrom(const Coordinator& c, common::Time now) {
   std::vector<common::StationIndex> free;
@@ -208,6 +204,8 @@ inline std::vector<common::StationIndex> stationsFreeFrom(const Coordinator& c, 
   return free;
 }
 
+/// A new robot `id` released at `now` between two stations nobody holds from
+/// then on, random priority 1–9; nullopt when fewer than two are free.
 inline std::optional<Request> newRequestAt(std::mt19937& rng, const Coordinator& c, common::Time now,
                                            common::RobotId id) {
   std::vector<common::StationIndex> free = stationsFreeFrom(c, now);
@@ -220,6 +218,17 @@ inline std::optional<Request> newRequestAt(std::mt19937& rng, const Coordinator&
   r.goal = free[1];
   r.release = now;
   return r;
+}
+
+/// A robot picked at random among those with one of `statuses`; nullopt when none has.
+inline std::optional<common::RobotId> randomRobot(std::mt19937& rng, const Coordinator& c,
+                                                  std::initializer_list<RobotStatus> statuses) {
+  std::vector<common::RobotId> candidates;
+  for (const common::RobotId id : c.robots()) {
+    if (std::find(statuses.begin(), statuses.end(), c.status(id)) != statuses.end()) candidates.push_back(id);
+  }
+  if (candidates.empty()) return std::nullopt;
+  return candidates[std::uniform_int_distribution<std::size_t>(0, candidates.size() - 1)(rng)];
 }
 
 }  // namespace rail_planner::coordination::test

@@ -184,25 +184,17 @@ TEST(CoordinatorHorizonTest, RandomEventsBetweenRollsKeepTheWindowConflictFree) 
           break;
         }
         case 1: {  // fault
-          std::vector<RobotId> candidates;
-          for (const RobotId id : robots) {
-            if (c.status(id) == RobotStatus::Planned || c.status(id) == RobotStatus::Held) candidates.push_back(id);
-          }
-          if (candidates.empty()) break;
-          const RobotId id = candidates[std::uniform_int_distribution<std::size_t>(0, candidates.size() - 1)(rng)];
-          what = "fault " + std::to_string(id);
-          result = c.robotFault(id, std::max(c.now(), t));
+          const auto id = test::randomRobot(rng, c, {RobotStatus::Planned, RobotStatus::Held});
+          if (!id) break;
+          what = "fault " + std::to_string(*id);
+          result = c.robotFault(*id, std::max(c.now(), t));
           break;
         }
         case 2: {  // clear
-          std::vector<RobotId> candidates;
-          for (const RobotId id : robots) {
-            if (c.status(id) == RobotStatus::Faulted) candidates.push_back(id);
-          }
-          if (candidates.empty()) break;
-          const RobotId id = candidates[std::uniform_int_distribution<std::size_t>(0, candidates.size() - 1)(rng)];
-          what = "clear " + std::to_string(id);
-          result = c.faultCleared(id, std::max(c.now(), t));
+          const auto id = test::randomRobot(rng, c, {RobotStatus::Faulted});
+          if (!id) break;
+          what = "clear " + std::to_string(*id);
+          result = c.faultCleared(*id, std::max(c.now(), t));
           break;
         }
         case 3: {  // a new request from a station nobody holds from now on
