@@ -13,6 +13,13 @@ option(RAIL_PLANNER_BUILD_ROS "Build the ROS 1 parts (when catkin is found)" ON)
 option(RAIL_PLANNER_BUILD_LCM "Build the LCM parts (when lcm is found)" ON)
 option(RAIL_PLANNER_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 
+# A compiler cache, when the machine has one (a developer convenience; CI
+# machines without ccache build the same way).
+find_program(RAIL_PLANNER_CCACHE ccache)
+if(RAIL_PLANNER_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${RAIL_PLANNER_CCACHE})
+endif()
+
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
