@@ -75,7 +75,7 @@ const Fleet* fleet(std::size_t robots, double spacing_s, double horizon_s) {
     r.priority = static_cast<int>(i % 10) + 1;
     r.start = ports[2 * i];
     r.goal = ports[2 * i + 1];
-    r.release = spacing_s * static_cast<double>(i);
+    r.release_time = spacing_s * static_cast<double>(i);
     requests.push_back(r);
   }
   coordination::CoordinatorOptions options;

@@ -85,9 +85,9 @@ const Scene* scene(const std::string& map_file, std::size_t others, double sprea
   std::shuffle(stations.begin(), stations.end(), random);
   // The others: distinct starts and goals from the front of the shuffle;
   // the queries: starts and goals from the rest (free of standing robots).
-  std::vector<planning::FleetRequest> requests;
+  std::vector<planning::Request> requests;
   for (std::size_t i = 0; i < others; ++i) {
-    planning::FleetRequest r;
+    planning::Request r;
     r.robot = static_cast<common::RobotId>(i + 1);
     r.start = stations[2 * i];
     r.goal = stations[2 * i + 1];
@@ -155,7 +155,7 @@ void singleRobot(benchmark::State& state, const std::string& map_file, bool warm
       planner.clearGoalCache();
       state.ResumeTiming();
     }
-    planning::PlanRequest request;
+    planning::Request request;
     request.robot = 100000;
     request.start = q.first;
     request.goal = q.second;
@@ -228,9 +228,9 @@ void BM_Fleet_Fab20k(benchmark::State& state) {
   std::mt19937 random(7);
   std::vector<common::StationIndex> stations = endpoints(map);
   std::shuffle(stations.begin(), stations.end(), random);
-  std::vector<planning::FleetRequest> requests;
+  std::vector<planning::Request> requests;
   for (std::size_t i = 0; i < robots; ++i) {
-    planning::FleetRequest r;
+    planning::Request r;
     r.robot = static_cast<common::RobotId>(i + 1);
     r.priority = 1 + static_cast<int>(i % 3);
     r.start = stations[2 * i];

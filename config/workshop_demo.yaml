@@ -2,7 +2,7 @@
 #
 # Format (strict: unknown keys, missing required keys, wrong types, duplicate
 # ids and dangling references are errors, reported all at once with the key
-# path and the line; see /work/notes/config_format.md or the README):
+# path and the line; see docs/config_format.md or the README):
 #
 #   name: <string>                  optional; default: the file name's stem
 #   kinematics:                     required, all six keys required

@@ -1,6 +1,6 @@
 # Requests for `rail_planner fleet --config config/workshop_demo.yaml
 #   --requests config/requests/demo_requests.yaml --out plan.json`
-# (format: /work/notes/requests_format.md). The six robots of the demo fleet leave
+# (format: docs/fleet_requests.md). The six robots of the demo fleet leave
 # their depots for workstations; robot 4 waits 5 s before it may leave, and
 # robot 6 must arrive within 300 s. Robots 1-3 take their priority and home
 # from the fleet; 4-6 give them explicitly.

@@ -1,6 +1,6 @@
 // `rail_planner fleet --config FILE --requests FILE --out plan.json`:
 // prioritized time-window planning of a set of requests (format:
-// /work/notes/requests_format.md) on a workshop, written as plan.json (schema
+// docs/fleet_requests.md) on a workshop, written as plan.json (schema
 // in the README). Prints one line per robot and a summary; exit code 0 when
 // every robot has a route, 3 when some have none (1 on errors, 2 for files
 // that cannot be used).
@@ -32,7 +32,7 @@ struct FleetArguments {
 
 void runFleet(const FleetArguments& args) {
   const track::WorkshopConfig config = track::loadWorkshopConfig(args.config);
-  const std::vector<planning::FleetRequest> requests =
+  const std::vector<planning::Request> requests =
       planning::loadFleetRequests(args.requests, config);
   planning::FleetPlanner planner(
       planning::TimeWindowPlanner::Configuration(config.track, config.kinematics));

@@ -30,7 +30,7 @@ namespace rail_planner::cli {
 namespace {
 
 namespace fs = std::filesystem;
-using coordination::Conflict;
+using timing::Conflict;
 using coordination::Coordinator;
 using coordination::Decision;
 using coordination::EventResult;
@@ -309,13 +309,13 @@ void runPlan(const PlanArgs& args) {
   out << "\nbefore coordination (each robot on its classic Dijkstra route, no regard to the others):\n";
   printPlanTable(out, coordinator, report.before, classic_label);
   if (!report.conflicts_before.empty()) {
-    const auto counts = coordination::countByKind(report.conflicts_before);
+    const auto counts = timing::countByKind(report.conflicts_before);
     out << "  " << report.conflicts_before.size() << " conflicts (";
     bool first = true;
     for (std::size_t k = 0; k < counts.size(); ++k) {
       if (counts[k] == 0) continue;
       out << (first ? "" : ", ") << counts[k] << ' '
-          << coordination::toString(static_cast<coordination::ConflictKind>(k));
+          << timing::toString(static_cast<timing::ConflictKind>(k));
       first = false;
     }
     out << "):\n";

@@ -1,5 +1,4 @@
 target_sources(rail_planner_core PRIVATE
-  ${CMAKE_CURRENT_SOURCE_DIR}/conflict.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/conflict_detector.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/coordinator.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/delay_waiting.cpp

@@ -266,9 +266,9 @@ struct Coordinator::State {
   Anchor startAnchor(const RobotRecord& r) const {
     Anchor anchor;
     anchor.station = r.request.start;
-    anchor.t_in = r.request.release;
-    anchor.earliest_departure = r.request.release;
-    anchor.release = r.request.release;
+    anchor.t_in = r.request.release_time;
+    anchor.earliest_departure = r.request.release_time;
+    anchor.release = r.request.release_time;
     return anchor;
   }
 
@@ -308,17 +308,17 @@ struct Coordinator::State {
     p.anchor.prefix.assign(visits.begin(), visits.begin() + static_cast<std::ptrdiff_t>(k));
     p.anchor.station = visits[k].station;
     p.anchor.t_in = visits[k].t_in;
-    p.anchor.earliest_departure = std::max(t, r.request.release);
+    p.anchor.earliest_departure = std::max(t, r.request.release_time);
     if (r.late_station == visits[k].station) {
       p.anchor.earliest_departure = std::max(p.anchor.earliest_departure, r.late_until);
     }
-    p.anchor.release = r.request.release;
+    p.anchor.release = r.request.release_time;
     if (p.at_goal) {
       p.commit_until = kInfiniteTime;
     } else {
       const Duration least = k == 0 ? model.startExit()
                                     : std::min(model.straightPass(), model.turnPass());
-      p.commit_until = std::max({t, visits[k].t_in + least, r.request.release,
+      p.commit_until = std::max({t, visits[k].t_in + least, r.request.release_time,
                                  r.late_station == visits[k].station ? r.late_until : -kInfiniteTime});
       p.commit_until = std::min(p.commit_until, visits[k].t_out);
       p.commit_until = std::max(p.commit_until, visits[k].t_in);
@@ -457,7 +457,7 @@ struct Coordinator::State {
         d.replanning.reason = "not run: delay waiting arrives at the earliest time any route could";
       }
     }
-    planning::PlanRequest request;
+    planning::Request request;
     request.robot = r.request.robot;
     request.priority = r.request.priority;
     request.start = anchor.station;
@@ -532,7 +532,7 @@ struct Coordinator::State {
     hold.visits = anchor.prefix;
     hold.visits.push_back({anchor.station, anchor.t_in, kInfiniteTime});
     timing::Itinerary filled = hold;
-    fillItineraryMetrics(*map, model, filled, r.request.release, occupancy.get());
+    fillItineraryMetrics(*map, model, filled, r.request.release_time, occupancy.get());
     return filled;
   }
 
@@ -563,7 +563,7 @@ struct Coordinator::State {
         reserve(r.itinerary);
         continue;
       }
-      const Position p = initial ? Position{0, startAnchor(r), r.request.release, false} : position(r, t);
+      const Position p = initial ? Position{0, startAnchor(r), r.request.release_time, false} : position(r, t);
       // Its fixed part meets something: on closed track (a fault) it stops
       // there too; otherwise (e.g. the station it drives into is held longer by
       // a late robot) it brakes and drives on as soon as it can.
@@ -807,7 +807,7 @@ struct Coordinator::State {
       }
     }
     for (std::size_t i = 0; i < candidates.size(); ++i) {
-      planning::PlanRequest request;
+      planning::Request request;
       request.robot = r.request.robot;
       request.priority = r.request.priority;
       request.start = anchor.station;
@@ -934,14 +934,14 @@ struct Coordinator::State {
     // in at that instant), so a stop then is on the segment beyond.
     const bool in_zone = t < visits[k].t_out || k + 1 == visits.size();
     Anchor anchor;
-    anchor.release = r.request.release;
+    anchor.release = r.request.release_time;
     std::vector<StationIndex> route;
     bool may_replan = true;
     if (in_zone) {
       anchor.prefix.assign(visits.begin(), visits.begin() + static_cast<std::ptrdiff_t>(k));
       anchor.station = visits[k].station;
       anchor.t_in = visits[k].t_in;
-      anchor.earliest_departure = std::max(t, r.request.release);
+      anchor.earliest_departure = std::max(t, r.request.release_time);
       route.assign(full.begin() + static_cast<std::ptrdiff_t>(k), full.end());
       may_replan = false;
     } else {
@@ -949,7 +949,7 @@ struct Coordinator::State {
       const auto segment = *map->findSegment(visits[k].station, next);
       timing::Itinerary piece = r.itinerary;
       piece.visits.resize(k + 1);
-      fill(piece, r.request.release);
+      fill(piece, r.request.release_time);
       const auto kinds = internal::passKinds(*map, model, full);
       const Time my_enter = visits[k].t_out - model.bodyLag(kinds[k]);
       const Time closed_from = closureStart(segment, visits[k].station, my_enter, t, id);
@@ -1033,7 +1033,7 @@ struct Coordinator::State {
     timing::Itinerary w;
     w.robot = r.request.robot;
     w.priority = r.request.priority;
-    w.visits = {{r.request.start, r.request.release, r.request.release + model.startExit()}};
+    w.visits = {{r.request.start, r.request.release_time, r.request.release_time + model.startExit()}};
     return w;
   }
 
@@ -1133,7 +1133,7 @@ struct Coordinator::State {
       const auto route = r.itinerary.route();
       r.intended_route.assign(route.begin() + static_cast<std::ptrdiff_t>(k + 1), route.end());
     }
-    fillItineraryMetrics(*map, model, stop.itinerary, r.request.release, occupancy.get());
+    fillItineraryMetrics(*map, model, stop.itinerary, r.request.release_time, occupancy.get());
     return stop;
   }
 
@@ -1391,7 +1391,7 @@ struct Coordinator::State {
       anchor.station = r.stop_next;
       anchor.t_in = arrive;
       anchor.earliest_departure = arrive;
-      anchor.release = r.request.release;
+      anchor.release = r.request.release_time;
       r.itinerary = holdAt(r, anchor);
       r.stopped_on_segment = false;
     }
@@ -1580,7 +1580,7 @@ CoordinationReport Coordinator::coordinate(const std::vector<Request>& requests)
       throw std::invalid_argument("[Coordinator::coordinate] robot " + std::to_string(q.robot) +
                                   ": priority must be >= 1 (0 is for faults)");
     }
-    if (!std::isfinite(q.release)) {
+    if (!std::isfinite(q.release_time)) {
       throw std::invalid_argument("[Coordinator::coordinate] robot " + std::to_string(q.robot) +
                                   ": release must be finite");
     }
@@ -1599,7 +1599,7 @@ CoordinationReport Coordinator::coordinate(const std::vector<Request>& requests)
   // With a horizon the first window starts at the earliest release.
   if (s.windowed() && !requests.empty()) {
     Time first = kInfiniteTime;
-    for (const Request& q : requests) first = std::min(first, q.release);
+    for (const Request& q : requests) first = std::min(first, q.release_time);
     s.window_end = first + s.options.horizon_s;
   }
 
@@ -1613,7 +1613,7 @@ CoordinationReport Coordinator::coordinate(const std::vector<Request>& requests)
       r.strategy = Strategy::Hold;
       r.itinerary.robot = id;
       r.itinerary.priority = r.request.priority;
-      r.itinerary.visits = {{r.request.start, r.request.release, kInfiniteTime}};
+      r.itinerary.visits = {{r.request.start, r.request.release_time, kInfiniteTime}};
       continue;
     }
     r.intended_route = classic.stations;
@@ -1624,7 +1624,7 @@ CoordinationReport Coordinator::coordinate(const std::vector<Request>& requests)
     if (r.status != RobotStatus::NoRoute) {
       r.itinerary = s.unobstructed(r, s.startAnchor(r), r.intended_route);
     } else {
-      s.fill(r.itinerary, r.request.release);
+      s.fill(r.itinerary, r.request.release_time);
     }
     report.before.push_back(r.itinerary);
     report.strategy[id] = r.status == RobotStatus::NoRoute ? Strategy::Hold : Strategy::Initial;
@@ -1708,7 +1708,7 @@ EventResult Coordinator::robotLate(RobotId robot, StationIndex where, Duration d
     tentative.visits[i].t_in += delay;
     if (tentative.visits[i].t_out != kInfiniteTime) tentative.visits[i].t_out += delay;
   }
-  s.fill(tentative, x.request.release);
+  s.fill(tentative, x.request.release_time);
   x.late_station = where;
   x.late_until = x.itinerary.visits[w].t_out + delay;
   RobotChange change;
@@ -1853,7 +1853,7 @@ EventResult Coordinator::addRequest(const Request& request, Time now) {
   if (request.start >= s.map->stationCount() || request.goal >= s.map->stationCount()) {
     throw std::out_of_range("[Coordinator::addRequest] start or goal outside the map");
   }
-  if (request.priority < 1 || !std::isfinite(request.release)) {
+  if (request.priority < 1 || !std::isfinite(request.release_time)) {
     throw std::invalid_argument("[Coordinator::addRequest] priority must be >= 1, release finite");
   }
   s.advance(now, "addRequest");
@@ -1862,7 +1862,7 @@ EventResult Coordinator::addRequest(const Request& request, Time now) {
   result.event = "new request: robot " + std::to_string(request.robot) + " from station " +
                  s.sid(request.start) + " to " + s.sid(request.goal) + " at " + fmt(now) + " s";
   result.time = now;
-  const Time release = std::max(now, request.release);
+  const Time release = std::max(now, request.release_time);
   const auto existing = s.robots.find(request.robot);
   timing::Itinerary tentative;
   RobotChange change;
@@ -1885,7 +1885,7 @@ EventResult Coordinator::addRequest(const Request& request, Time now) {
     change.why = "a new task from its parking place at station " + s.sid(request.start);
     // It sets off again: the parked window becomes a pass, the itinerary goes on.
     Request continued = request;
-    continued.release = release;
+    continued.release_time = release;
     r.request = continued;
     r.priority = continued.priority;
     r.late_station = kNoStation;
@@ -1917,7 +1917,7 @@ EventResult Coordinator::addRequest(const Request& request, Time now) {
     }
     RobotRecord r;
     r.request = request;
-    r.request.release = release;
+    r.request.release_time = release;
     r.priority = request.priority;
     r.intended_route = classic.stations;
     auto& inserted = s.robots.emplace(request.robot, std::move(r)).first->second;

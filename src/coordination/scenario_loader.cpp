@@ -1,4 +1,4 @@
-// Strict YAML reader of coordination scenarios (format: notes/scenario_format.md).
+// Strict YAML reader of coordination scenarios (format: docs/scenarios.md).
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -307,7 +307,7 @@ Request toRequest(const Scenario& scenario, const track::TrackMap& map, const Sc
   Request request;
   request.robot = robot.id;
   request.priority = robot.priority;
-  request.release = robot.release;
+  request.release_time = robot.release;
   request.name = robot.name;
   request.start = resolve(scenario, map, robot.start, path + ".start", robot.line, problems);
   request.goal = resolve(scenario, map, robot.target, path + ".target", robot.line, problems);

@@ -1,4 +1,4 @@
-// plan.json reader and writer (schema: /work/notes/plan_schema.md, README "plan.json").
+// plan.json reader and writer (schema: docs/plan_schema.md, README "plan.json").
 #include "rail_planner/io/plan_json.hpp"
 
 #include <cmath>

@@ -83,7 +83,7 @@ Curve makeCurve(const track::TrackMap& map, const timing::WindowModel& model,
 
 std::string renderSpaceTimeSvg(const track::TrackMap& map, const track::Kinematics& kinematics,
                                const std::vector<timing::Itinerary>& itineraries,
-                               const std::vector<coordination::Conflict>& conflicts,
+                               const std::vector<timing::Conflict>& conflicts,
                                const SpaceTimeOptions& options) {
   const timing::WindowModel model(kinematics);
   std::vector<Curve> curves;
@@ -158,15 +158,15 @@ std::string renderSpaceTimeSvg(const track::TrackMap& map, const track::Kinemati
         place = std::to_string(map.station(conflict.from).id) + "-" + std::to_string(map.station(conflict.to).id);
       }
       svg.text(X(t0) + 3, top + 12 + 11.0 * static_cast<double>(labelled % 5),
-               std::string(coordination::toString(conflict.kind)) + " @" + place, 9.0, "start", "#b01a1a");
+               std::string(timing::toString(conflict.kind)) + " @" + place, 9.0, "start", "#b01a1a");
       ++labelled;
     }
     for (std::size_t p = 0; p < conflict.itineraries.size(); ++p) {
       const std::size_t k = conflict.itineraries[p];
       if (k >= curves.size() || curves[k].position_of_visit.empty()) continue;
       const auto& visits = itineraries[k].visits;
-      std::size_t v = p < conflict.visits.size() ? conflict.visits[p] : coordination::kNoVisit;
-      if (!conflict.atStation() && v == coordination::kNoVisit) {
+      std::size_t v = p < conflict.visits.size() ? conflict.visits[p] : timing::kNoVisit;
+      if (!conflict.atStation() && v == timing::kNoVisit) {
         // Find the visit the segment is driven from.
         for (std::size_t i = 0; i + 1 < visits.size(); ++i) {
           if (map.findSegment(visits[i].station, visits[i + 1].station) == conflict.segment &&
@@ -176,7 +176,7 @@ std::string renderSpaceTimeSvg(const track::TrackMap& map, const track::Kinemati
           }
         }
       }
-      if (v == coordination::kNoVisit || v >= visits.size()) continue;
+      if (v == timing::kNoVisit || v >= visits.size()) continue;
       const double s0 = curves[k].position_of_visit[v];
       const double s1 =
           conflict.atStation() || v + 1 >= visits.size() ? s0 : curves[k].position_of_visit[v + 1];

@@ -36,7 +36,7 @@ std::string FleetPlan::summary() const {
 FleetPlanner::FleetPlanner(TimeWindowPlanner::Configuration configuration)
     : planner_(std::move(configuration)) {}
 
-FleetPlan FleetPlanner::plan(const std::vector<FleetRequest>& requests, const FleetOptions& options) {
+FleetPlan FleetPlanner::plan(const std::vector<Request>& requests, const FleetOptions& options) {
   const auto& config = planner_.configuration();
   const reservation::ReservationTable empty(config.map(), config.kinematics());
   return plan(requests, empty, options);
@@ -72,7 +72,7 @@ std::uint64_t hashOrder(const std::vector<std::size_t>& order) {
 
 class AttemptRunner {
  public:
-  AttemptRunner(TimeWindowPlanner& planner, const std::vector<FleetRequest>& requests,
+  AttemptRunner(TimeWindowPlanner& planner, const std::vector<Request>& requests,
                 const std::unordered_map<common::RobotId, std::size_t>& index_of_robot,
                 const FleetOptions& options, Time epoch, Clock::time_point deadline)
       : planner_(planner),
@@ -89,7 +89,7 @@ class AttemptRunner {
     state_.assign(requests_.size(), kUnplanned);
     attempt.plans.assign(requests_.size(), RobotPlan{});
     if (options_.unplanned_starts == UnplannedStarts::Held) {
-      for (const FleetRequest& request : requests_) {
+      for (const Request& request : requests_) {
         attempt.table.holdStation(request.robot, request.start, epoch_);
       }
     }
@@ -118,7 +118,7 @@ class AttemptRunner {
   static constexpr std::uint8_t kInProgress = 1;
   static constexpr std::uint8_t kDone = 2;
 
-  TimeWindowPlanner::Result planNow(const FleetRequest& request) {
+  TimeWindowPlanner::Result planNow(const Request& request) {
     TimeWindowPlanner::Result result;
     if (options_.interrupt_flag != nullptr && options_.interrupt_flag->load()) {
       result.status = PlanStatus::Interrupted;
@@ -131,14 +131,8 @@ class AttemptRunner {
       result.message = "the fleet's time limit was used up before this robot was planned";
       return result;
     }
-    PlanRequest plan_request;
-    plan_request.robot = request.robot;
-    plan_request.priority = request.priority;
-    plan_request.start = request.start;
-    plan_request.goal = request.goal;
-    plan_request.release_time = request.release_time;
+    Request plan_request = request;
     plan_request.standing_since = epoch_;
-    plan_request.deadline = request.deadline;
     TimeWindowPlanner::Options plan_options;
     plan_options.time_limit_s = remaining;
     plan_options.interrupt_flag = options_.interrupt_flag;
@@ -209,7 +203,7 @@ class AttemptRunner {
   void planOne(std::size_t index) {
     if (state_[index] != kUnplanned) return;
     state_[index] = kInProgress;
-    const FleetRequest& request = requests_[index];
+    const Request& request = requests_[index];
     reservation::ReservationTable& table = attempt_->table;
     table.release(request.robot);
     TimeWindowPlanner::Result result = planNow(request);
@@ -255,7 +249,7 @@ class AttemptRunner {
   }
 
   TimeWindowPlanner& planner_;
-  const std::vector<FleetRequest>& requests_;
+  const std::vector<Request>& requests_;
   const std::unordered_map<common::RobotId, std::size_t>& index_of_robot_;
   const FleetOptions& options_;
   Time epoch_;
@@ -268,7 +262,7 @@ class AttemptRunner {
 
 }  // namespace
 
-FleetPlan FleetPlanner::plan(const std::vector<FleetRequest>& requests,
+FleetPlan FleetPlanner::plan(const std::vector<Request>& requests,
                              const reservation::ReservationTable& initial,
                              const FleetOptions& options) {
   const auto started = Clock::now();
@@ -281,7 +275,7 @@ FleetPlan FleetPlanner::plan(const std::vector<FleetRequest>& requests,
   std::unordered_set<common::StationIndex> starts;
   Time epoch = 0.0;
   for (std::size_t i = 0; i < requests.size(); ++i) {
-    const FleetRequest& request = requests[i];
+    const Request& request = requests[i];
     if (request.start >= map.stationCount() || request.goal >= map.stationCount()) {
       throw std::invalid_argument("[FleetPlanner::plan] robot " + std::to_string(request.robot) +
                                   ": start or goal outside the map");

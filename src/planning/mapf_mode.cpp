@@ -65,7 +65,7 @@ MapfResult solveMapf(const track::MovingAiMap& map, const std::vector<track::Sce
                      const MapfOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   const track::Kinematics kinematics = mapfKinematics(map.cell_m);
-  std::vector<FleetRequest> requests;
+  std::vector<Request> requests;
   requests.reserve(agents.size());
   for (std::size_t i = 0; i < agents.size(); ++i) {
     const auto start = map.stationAt(agents[i].start.x, agents[i].start.y);
@@ -74,7 +74,7 @@ MapfResult solveMapf(const track::MovingAiMap& map, const std::vector<track::Sce
       throw std::invalid_argument("[solveMapf] agent " + std::to_string(i) +
                                   ": start or goal is not a passable cell");
     }
-    FleetRequest request;
+    Request request;
     request.robot = static_cast<common::RobotId>(i);
     request.priority = 1;
     request.start = *start;

@@ -132,7 +132,7 @@ std::string readFile(const std::string& path) {
 
 }  // namespace
 
-std::vector<FleetRequest> parseFleetRequests(const std::string& yaml_text,
+std::vector<Request> parseFleetRequests(const std::string& yaml_text,
                                              const std::string& file_name,
                                              const track::WorkshopConfig& config) {
   YAML::Node root;
@@ -142,7 +142,7 @@ std::vector<FleetRequest> parseFleetRequests(const std::string& yaml_text,
     throw common::ConfigError(file_name, "", lineOf(error.mark), columnOf(error.mark), error.msg);
   }
   ProblemCollector problems(file_name);
-  std::vector<FleetRequest> requests;
+  std::vector<Request> requests;
   Fields top(problems, root, "", {"requests"}, {});
   const YAML::Node* list = top.valid() ? top.node("requests") : nullptr;
   if (list != nullptr && !list->IsSequence()) {
@@ -160,7 +160,7 @@ std::vector<FleetRequest> parseFleetRequests(const std::string& yaml_text,
     Fields fields(problems, item, path, {"robot", "goal"},
                   {"priority", "start", "release_s", "deadline_s"});
     if (!fields.valid()) continue;
-    FleetRequest request;
+    Request request;
     bool ok = true;
     const auto robot = fields.scalar<common::RobotId>("robot", "an integer");
     ok = ok && robot.has_value();
@@ -277,7 +277,7 @@ std::vector<FleetRequest> parseFleetRequests(const std::string& yaml_text,
   return requests;
 }
 
-std::vector<FleetRequest> loadFleetRequests(const std::string& path,
+std::vector<Request> loadFleetRequests(const std::string& path,
                                             const track::WorkshopConfig& config) {
   return parseFleetRequests(readFile(path), path, config);
 }

@@ -189,12 +189,12 @@ struct TimeWindowPlanner::Impl {
     heap.push(HeapEntry{f1, f2, labels[label].t_in, label});
   }
 
-  Result plan(const PlanRequest& request, const reservation::ReservationTable& table,
+  Result plan(const Request& request, const reservation::ReservationTable& table,
               const Options& options);
-  timing::Itinerary reconstruct(const PlanRequest& request, Time since, std::uint32_t terminal);
+  timing::Itinerary reconstruct(const Request& request, Time since, std::uint32_t terminal);
 };
 
-TimeWindowPlanner::Result TimeWindowPlanner::Impl::plan(const PlanRequest& request,
+TimeWindowPlanner::Result TimeWindowPlanner::Impl::plan(const Request& request,
                                                         const reservation::ReservationTable& table,
                                                         const Options& options) {
   const track::TrackMap& map = *config.map_;
@@ -451,7 +451,7 @@ TimeWindowPlanner::Result TimeWindowPlanner::Impl::plan(const PlanRequest& reque
               "routes exist, but the reservations leave no conflict-free time windows");
 }
 
-timing::Itinerary TimeWindowPlanner::Impl::reconstruct(const PlanRequest& request, Time since,
+timing::Itinerary TimeWindowPlanner::Impl::reconstruct(const Request& request, Time since,
                                                        std::uint32_t terminal) {
   const internal::SearchGraph& g = *graph;
   chain.clear();
@@ -515,13 +515,13 @@ const TimeWindowPlanner::Configuration& TimeWindowPlanner::configuration() const
   return impl_->config;
 }
 
-TimeWindowPlanner::Result TimeWindowPlanner::plan(const PlanRequest& request,
+TimeWindowPlanner::Result TimeWindowPlanner::plan(const Request& request,
                                                   const reservation::ReservationTable& reservations,
                                                   const Options& options) {
   return impl_->plan(request, reservations, options);
 }
 
-TimeWindowPlanner::Result TimeWindowPlanner::plan(const PlanRequest& request,
+TimeWindowPlanner::Result TimeWindowPlanner::plan(const Request& request,
                                                   const reservation::ReservationTable& reservations) {
   return impl_->plan(request, reservations, Options{});
 }

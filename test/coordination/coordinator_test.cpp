@@ -11,6 +11,7 @@ namespace {
 using common::kInfiniteTime;
 using common::StationIndex;
 using test::demoKinematics;
+using test::request;
 
 /// A corridor c0..c6 (5 m apart) with a siding below from c1 to c5
 /// (c1 - s1 - s2 - s3 - s4 - s5 - c5, 5 m cells one row down), spurs A, B
@@ -50,7 +51,7 @@ TEST(CoordinatorTest, HeadOnCorridorTheLowerRobotTakesTheEarlierStrategy) {
   const auto k = corridor();
   const auto kin = demoKinematics();
   Coordinator coordinator(k.map, kin);
-  const std::vector<Request> requests{{1, 1, k.a, k.d, 0.0, "r1"}, {2, 2, k.b, k.cc, 0.0, "r2"}};
+  const std::vector<Request> requests{request(1, 1, k.a, k.d, "r1"), request(2, 2, k.b, k.cc, "r2")};
   const auto report = coordinator.coordinate(requests);
   EXPECT_FALSE(report.conflicts_before.empty());
   EXPECT_TRUE(report.conflicts_after.empty());

@@ -152,7 +152,7 @@ track::TrackMap lineWithSpurs(bool spur_at_3) {
 TEST(CoordinatorEventsTest, TheLowerRobotDodgesIntoASpurToLetTheHigherPass) {
   const auto map = lineWithSpurs(true);
   Coordinator c(map, demoKinematics());
-  const auto report = c.coordinate({{1, 1, 0, 4, 0.0, "r1"}, {2, 2, 2, 3, 0.0, "r2"}});
+  const auto report = c.coordinate({test::request(1, 1, 0, 4, "r1"), test::request(2, 2, 2, 3, "r2")});
   EXPECT_FALSE(report.conflicts_before.empty());
   expectValid(c, "dodge");
   EXPECT_EQ(c.strategy(1), Strategy::Initial);
@@ -168,7 +168,7 @@ TEST(CoordinatorEventsTest, TheLowerRobotDodgesIntoASpurToLetTheHigherPass) {
 TEST(CoordinatorEventsTest, NoFeasiblePlanFallsBackToStandingInsteadOfAConflict) {
   const auto map = lineWithSpurs(false);
   Coordinator c(map, demoKinematics());
-  const auto report = c.coordinate({{1, 1, 0, 4, 0.0, "r1"}, {2, 2, 2, 3, 0.0, "r2"}});
+  const auto report = c.coordinate({test::request(1, 1, 0, 4, "r1"), test::request(2, 2, 2, 3, "r2")});
   EXPECT_FALSE(report.conflicts_before.empty());
   EXPECT_TRUE(report.conflicts_after.empty());
   expectValid(c, "fallback");

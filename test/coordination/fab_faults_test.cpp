@@ -42,7 +42,7 @@ std::vector<Request> portRequests(std::mt19937& rng, const track::TrackMap& map,
     r.priority = static_cast<int>(i % 5) + 1;
     r.start = ports[2 * i];
     r.goal = ports[2 * i + 1];
-    r.release = static_cast<double>(i);
+    r.release_time = static_cast<double>(i);
     requests.push_back(r);
   }
   return requests;

@@ -104,6 +104,19 @@ inline track::TrackMap randomGrid(std::mt19937& rng, int w, int h, double blocke
   }
 }
 
+/// A request with the fields tests usually set.
+inline Request request(common::RobotId robot, int priority, common::StationIndex start, common::StationIndex goal,
+                       std::string name = "", common::Time release_time = 0.0) {
+  Request r;
+  r.robot = robot;
+  r.priority = priority;
+  r.start = start;
+  r.goal = goal;
+  r.release_time = release_time;
+  r.name = std::move(name);
+  return r;
+}
+
 inline std::vector<Request> randomRequests(std::mt19937& rng, const track::TrackMap& map, int robots) {
   std::vector<common::StationIndex> cells(map.stationCount());
   for (common::StationIndex s = 0; s < cells.size(); ++s) cells[s] = s;
@@ -216,7 +229,7 @@ inline std::optional<Request> newRequestAt(std::mt19937& rng, const Coordinator&
   r.priority = std::uniform_int_distribution<int>(1, 9)(rng);
   r.start = free[0];
   r.goal = free[1];
-  r.release = now;
+  r.release_time = now;
   return r;
 }
 

@@ -49,7 +49,7 @@ void expectPastKept(const Coordinator& c, const std::map<RobotId, timing::Itiner
 
 std::vector<Request> staggered(std::mt19937& rng, const track::TrackMap& map, int robots, double spacing) {
   auto requests = randomRequests(rng, map, robots);
-  for (std::size_t i = 0; i < requests.size(); ++i) requests[i].release = spacing * static_cast<double>(i);
+  for (std::size_t i = 0; i < requests.size(); ++i) requests[i].release_time = spacing * static_cast<double>(i);
   return requests;
 }
 

@@ -17,9 +17,9 @@ using test::addStation;
 using test::expectConflictFree;
 using test::railKinematics;
 
-FleetRequest fleetRequest(common::RobotId robot, int priority, StationIndex start, StationIndex goal,
+Request fleetRequest(common::RobotId robot, int priority, StationIndex start, StationIndex goal,
                           double release = 0.0) {
-  FleetRequest r;
+  Request r;
   r.robot = robot;
   r.priority = priority;
   r.start = start;
@@ -43,7 +43,7 @@ TEST(FleetPlannerTest, RandomFleetsOnRandomTracksAreConflictFree) {
       const auto goals = test::distinctStations(random, count, map.stationCount());
       std::uniform_int_distribution<int> priority(1, 3);
       std::uniform_real_distribution<double> release(0.0, 10.0);
-      std::vector<FleetRequest> requests;
+      std::vector<Request> requests;
       for (std::size_t i = 0; i < count; ++i) {
         requests.push_back(fleetRequest(static_cast<common::RobotId>(100 + i), priority(random), starts[i],
                                         goals[i], release(random)));
@@ -116,7 +116,7 @@ TEST(FleetPlannerTest, CapacityAndFifoHoldOnALongSegment) {
   const auto kinematics = railKinematics(2);  // two robots at most on J—K (floor(20/0.5) = 40)
   const TimeWindowPlanner::Configuration config(fan.map, kinematics);
   FleetPlanner planner(config);
-  std::vector<FleetRequest> requests;
+  std::vector<Request> requests;
   for (int i = 0; i < 5; ++i) requests.push_back(fleetRequest(i + 1, 1, fan.starts[i], fan.goals[4 - i]));
   const FleetPlan plan = planner.plan(requests);
   ASSERT_TRUE(plan.complete()) << plan.summary();
@@ -157,7 +157,7 @@ TEST(FleetPlannerTest, PlansInPriorityOrderAndTheHigherPriorityKeepsItsRoute) {
   const auto kinematics = railKinematics();
   FleetPlanner planner(TimeWindowPlanner::Configuration(fan.map, kinematics));
   // Robot 9 (priority 1) goes K-side → J-side while robots 1..2 (priority 2, 3) go the other way.
-  std::vector<FleetRequest> requests{fleetRequest(1, 3, fan.starts[0], fan.goals[0]),
+  std::vector<Request> requests{fleetRequest(1, 3, fan.starts[0], fan.goals[0]),
                                      fleetRequest(2, 2, fan.starts[1], fan.goals[1]),
                                      fleetRequest(9, 1, fan.goals[2], fan.starts[2])};
   const FleetPlan plan = planner.plan(requests);
@@ -192,7 +192,7 @@ TEST(FleetPlannerTest, AGoalHolderIsPlannedFirst) {
   const auto kinematics = railKinematics();
   FleetPlanner planner(TimeWindowPlanner::Configuration(map, kinematics));
   // Robot 1 (priority 1) is to go where robot 2 stands; robot 2 moves away first.
-  const std::vector<FleetRequest> requests{fleetRequest(1, 1, 0, 3), fleetRequest(2, 2, 3, 6)};
+  const std::vector<Request> requests{fleetRequest(1, 1, 0, 3), fleetRequest(2, 2, 3, 6)};
   const FleetPlan plan = planner.plan(requests);
   ASSERT_TRUE(plan.complete()) << plan.robots[0].message;
   EXPECT_EQ(plan.robots[1].rank, 0u);
@@ -228,7 +228,7 @@ TEST(FleetPlannerTest, LazyStartsLetAnEarlierRobotPassAndRepairAroundFailures) {
   map.addSegment(6, 10);
   const auto kinematics = railKinematics();
   FleetPlanner planner(TimeWindowPlanner::Configuration(map, kinematics));
-  const std::vector<FleetRequest> requests{fleetRequest(1, 1, 0, 9), fleetRequest(2, 2, 5, 10)};
+  const std::vector<Request> requests{fleetRequest(1, 1, 0, 9), fleetRequest(2, 2, 5, 10)};
   for (const auto mode : {UnplannedStarts::Held, UnplannedStarts::Lazy}) {
     FleetOptions options;
     options.unplanned_starts = mode;
@@ -286,7 +286,7 @@ TEST(FleetPlannerTest, RestartsMoveAFailedRobotEarlier) {
   map.addSegment(0, 6);
   const auto kinematics = railKinematics();
   FleetPlanner planner(TimeWindowPlanner::Configuration(map, kinematics));
-  const std::vector<FleetRequest> requests{fleetRequest(1, 1, 5, 2), fleetRequest(2, 2, 6, 4)};
+  const std::vector<Request> requests{fleetRequest(1, 1, 5, 2), fleetRequest(2, 2, 6, 4)};
   const FleetPlan strict = planner.plan(requests);
   EXPECT_EQ(strict.failures, 1u);
   EXPECT_EQ(strict.robots[1].status, PlanStatus::WindowInfeasible);
@@ -315,7 +315,7 @@ TEST(FleetPlannerTest, PlansAroundAnInitialTableAndItsClosures) {
   closure.cause = 51;
   initial.addClosure(closure);
   TimeWindowPlanner single(config);
-  PlanRequest moving;
+  Request moving;
   moving.robot = 50;
   moving.start = 0;
   moving.goal = 35;
@@ -332,7 +332,7 @@ TEST(FleetPlannerTest, PlansAroundAnInitialTableAndItsClosures) {
     if (!on_route[s]) free_stations.push_back(s);
   }
   ASSERT_GE(free_stations.size(), 12u);
-  std::vector<FleetRequest> requests;
+  std::vector<Request> requests;
   for (std::size_t i = 0; i < 6; ++i) {
     requests.push_back(fleetRequest(static_cast<common::RobotId>(i + 1), 1, free_stations[i],
                                     free_stations[free_stations.size() - 1 - i]));

@@ -9,8 +9,8 @@
 #include "planning/internal/goal_bounds.hpp"
 #include "planning/internal/search_graph.hpp"
 #include "planning_test_support.hpp"
-#include "rail_planner/routing/goal_distance_table.hpp"
 #include "rail_planner/routing/classic_dijkstra.hpp"
+#include "rail_planner/routing/goal_distance_table.hpp"
 #include "rail_planner/timing/route_timing.hpp"
 
 namespace rail_planner::planning {
@@ -24,8 +24,8 @@ using test::expectConflictFree;
 using test::expectMatchesRouteTiming;
 using test::railKinematics;
 
-PlanRequest request(common::RobotId robot, StationIndex start, StationIndex goal, double release = 0.0) {
-  PlanRequest r;
+Request request(common::RobotId robot, StationIndex start, StationIndex goal, double release = 0.0) {
+  Request r;
   r.robot = robot;
   r.start = start;
   r.goal = goal;
@@ -404,7 +404,7 @@ TEST(TimeWindowPlannerTest, StatusesSayWhyThereIsNoPlan) {
   EXPECT_TRUE(planner.plan(request(1, 0, 2, 1.0), table));
 
   ReservationTable empty(map, kinematics);
-  PlanRequest late = request(1, 0, 4);
+  Request late = request(1, 0, 4);
   late.deadline = 5.0;
   EXPECT_EQ(planner.plan(late, empty).status, PlanStatus::WindowInfeasible);
   late.deadline = 100.0;
@@ -422,7 +422,7 @@ TEST(TimeWindowPlannerTest, StatusesSayWhyThereIsNoPlan) {
   EXPECT_EQ(big_planner.plan(request(1, 0, 899), big_table, options).status, PlanStatus::Timeout);
 
   EXPECT_THROW(planner.plan(request(1, 0, 99), empty), std::out_of_range);
-  PlanRequest bad = request(1, 0, 3, 2.0);
+  Request bad = request(1, 0, 3, 2.0);
   bad.standing_since = 3.0;
   EXPECT_THROW(planner.plan(bad, empty), std::invalid_argument);
   const ReservationTable other(big, kinematics);

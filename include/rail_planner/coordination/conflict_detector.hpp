@@ -3,15 +3,21 @@
 #include <vector>
 
 #include "rail_planner/common/types.hpp"
-#include "rail_planner/coordination/conflict.hpp"
 #include "rail_planner/reservation/reservation_table.hpp"
 #include "rail_planner/timing/closure.hpp"
+#include "rail_planner/timing/conflict.hpp"
 #include "rail_planner/timing/itinerary.hpp"
 #include "rail_planner/timing/window_model.hpp"
 #include "rail_planner/track/kinematics.hpp"
 #include "rail_planner/track/track_map.hpp"
 
 namespace rail_planner::coordination {
+
+// The conflict vocabulary lives in timing/ (below io/ and validation/); the
+// coordinator speaks it as its own.
+using timing::Conflict;
+using timing::ConflictKind;
+using timing::kNoVisit;
 
 /**
  * Finds and classifies the conflicts between timed routes.

@@ -7,11 +7,12 @@
 #include <vector>
 
 #include "rail_planner/common/types.hpp"
-#include "rail_planner/coordination/conflict.hpp"
 #include "rail_planner/coordination/conflict_detector.hpp"
 #include "rail_planner/coordination/delay_waiting.hpp"
+#include "rail_planner/planning/request.hpp"
 #include "rail_planner/reservation/reservation_table.hpp"
 #include "rail_planner/timing/closure.hpp"
+#include "rail_planner/timing/conflict.hpp"
 #include "rail_planner/timing/itinerary.hpp"
 #include "rail_planner/track/kinematics.hpp"
 #include "rail_planner/track/track_map.hpp"
@@ -26,15 +27,9 @@ class NodeOccupancy;
 
 namespace rail_planner::coordination {
 
-/// A delivery request: one robot drives from its start to its target.
-struct Request {
-  common::RobotId robot = 0;
-  int priority = 1;                                   ///< >= 1, smaller = higher (ERRATA 10)
-  common::StationIndex start = common::kNoStation;    ///< where it stands from `release` on
-  common::StationIndex goal = common::kNoStation;
-  common::Time release = 0.0;                         ///< from when it stands at the start and may go
-  std::string name;                                   ///< optional label ("r1")
-};
+/// The coordinator plans planning::Request (the one request type; `name` labels
+/// a robot in reports).
+using planning::Request;
 
 /// How a robot's plan came about.
 enum class Strategy {

@@ -40,7 +40,7 @@ const char* toString(ScenarioEvent::Type type);
 
 /**
  * A coordination scenario (config/scenarios/NAME.yaml; the format is in
- * notes/scenario_format.md and the README): robots with priorities, starts
+ * docs/scenarios.md and the README): robots with priorities, starts
  * and targets on a workshop map, and optional events.
  */
 struct Scenario {

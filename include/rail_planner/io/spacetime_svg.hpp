@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "rail_planner/common/types.hpp"
-#include "rail_planner/coordination/conflict.hpp"
+#include "rail_planner/timing/conflict.hpp"
 #include "rail_planner/timing/itinerary.hpp"
 #include "rail_planner/track/kinematics.hpp"
 #include "rail_planner/track/track_map.hpp"
@@ -51,7 +51,7 @@ struct SpaceTimeOptions {
  */
 std::string renderSpaceTimeSvg(const track::TrackMap& map, const track::Kinematics& kinematics,
                                const std::vector<timing::Itinerary>& itineraries,
-                               const std::vector<coordination::Conflict>& conflicts,
+                               const std::vector<timing::Conflict>& conflicts,
                                const SpaceTimeOptions& options);
 
 }  // namespace rail_planner::io

@@ -7,21 +7,12 @@
 #include <vector>
 
 #include "rail_planner/common/types.hpp"
+#include "rail_planner/planning/request.hpp"
 #include "rail_planner/planning/time_window_planner.hpp"
 #include "rail_planner/reservation/reservation_table.hpp"
 #include "rail_planner/timing/itinerary.hpp"
 
 namespace rail_planner::planning {
-
-/// One robot's request in a fleet plan.
-struct FleetRequest {
-  common::RobotId robot = 0;
-  int priority = 1;  ///< smaller = higher (ERRATA 10); ties by robot id
-  common::StationIndex start = common::kNoStation;
-  common::StationIndex goal = common::kNoStation;
-  common::Time release_time = 0.0;               ///< earliest time it may start to move
-  common::Time deadline = common::kInfiniteTime; ///< latest acceptable arrival
-};
 
 /// How robots not yet planned count while others are planned.
 enum class UnplannedStarts {
@@ -150,7 +141,7 @@ class FleetPlanner {
    * @throw std::invalid_argument on duplicate robot ids or starts, a start or
    *        goal outside the map, or a non-finite release time
    */
-  FleetPlan plan(const std::vector<FleetRequest>& requests, const FleetOptions& options = {});
+  FleetPlan plan(const std::vector<Request>& requests, const FleetOptions& options = {});
 
   /**
    * Plans a fleet against existing reservations and closures (for example
@@ -158,7 +149,7 @@ class FleetPlanner {
    * @throw std::invalid_argument as plan(requests, options), or when `initial`
    *        is for another map or already holds a requested robot
    */
-  FleetPlan plan(const std::vector<FleetRequest>& requests,
+  FleetPlan plan(const std::vector<Request>& requests,
                  const reservation::ReservationTable& initial, const FleetOptions& options = {});
 
   TimeWindowPlanner& planner() { return planner_; }

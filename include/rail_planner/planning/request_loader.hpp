@@ -10,7 +10,7 @@ namespace rail_planner::planning {
 
 /**
  * Loads a requests YAML file for `rail_planner fleet` (format:
- * /work/notes/requests_format.md; example config/requests/demo_requests.yaml):
+ * docs/fleet_requests.md; example config/requests/demo_requests.yaml):
  *
  *   requests:
  *     - {robot: 1, priority: 1, start: 12, goal: 76, release_s: 0.0}
@@ -31,7 +31,7 @@ namespace rail_planner::planning {
  * @return the requests in file order (station ids resolved to indices)
  * @throw common::ConfigError when the file cannot be read or has any problem
  */
-std::vector<FleetRequest> loadFleetRequests(const std::string& path,
+std::vector<Request> loadFleetRequests(const std::string& path,
                                             const track::WorkshopConfig& config);
 
 /**
@@ -42,7 +42,7 @@ std::vector<FleetRequest> loadFleetRequests(const std::string& path,
  * @return the requests in file order
  * @throw common::ConfigError on a YAML syntax error or any problem of the content
  */
-std::vector<FleetRequest> parseFleetRequests(const std::string& yaml_text,
+std::vector<Request> parseFleetRequests(const std::string& yaml_text,
                                              const std::string& file_name,
                                              const track::WorkshopConfig& config);
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "rail_planner/common/types.hpp"
+#include "rail_planner/planning/request.hpp"
 #include "rail_planner/reservation/reservation_table.hpp"
 #include "rail_planner/timing/itinerary.hpp"
 #include "rail_planner/timing/window_model.hpp"
@@ -44,22 +45,6 @@ struct PlannerWeights {
   std::vector<double> occupancy;
   double distance_weight = 1.0;  ///< >= 0
   double turn_weight = 0.0;      ///< >= 0, in the units of the weighted distance per turn
-};
-
-/// One robot's planning request.
-struct PlanRequest {
-  common::RobotId robot = 0;
-  int priority = 1;  ///< copied into the itinerary
-  common::StationIndex start = common::kNoStation;
-  common::StationIndex goal = common::kNoStation;
-  /// Earliest time the robot may start to move (its rear leaves the start
-  /// zone no earlier than release_time + t_0).
-  common::Time release_time = 0.0;
-  /// Since when it stands at the start: the first visit's t_in. Defaults to
-  /// release_time; must not be later than it.
-  std::optional<common::Time> standing_since;
-  /// Latest acceptable arrival; later arrivals give WindowInfeasible.
-  common::Time deadline = common::kInfiniteTime;
 };
 
 namespace internal {
@@ -192,10 +177,10 @@ class TimeWindowPlanner {
    *        after release_time, a NaN deadline, or a table built for another
    *        map or other kinematics
    */
-  Result plan(const PlanRequest& request, const reservation::ReservationTable& reservations,
+  Result plan(const Request& request, const reservation::ReservationTable& reservations,
               const Options& options);
   /// plan() with default options.
-  Result plan(const PlanRequest& request, const reservation::ReservationTable& reservations);
+  Result plan(const Request& request, const reservation::ReservationTable& reservations);
 
   /**
    * The heuristic: a lower bound on the time from a robot's front entering

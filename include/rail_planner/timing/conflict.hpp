@@ -8,7 +8,7 @@
 #include "rail_planner/common/types.hpp"
 #include "rail_planner/track/track_map.hpp"
 
-namespace rail_planner::coordination {
+namespace rail_planner::timing {
 
 /// The kinds of conflict between timed routes (paper Section 2.1.4, ERRATA 11).
 enum class ConflictKind {
@@ -69,4 +69,4 @@ struct Conflict {
 /// Number of conflicts of each kind, indexed by ConflictKind.
 std::vector<std::size_t> countByKind(const std::vector<Conflict>& conflicts);
 
-}  // namespace rail_planner::coordination
+}  // namespace rail_planner::timing

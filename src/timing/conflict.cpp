@@ -1,10 +1,10 @@
-#include "rail_planner/coordination/conflict.hpp"
+#include "rail_planner/timing/conflict.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-namespace rail_planner::coordination {
+namespace rail_planner::timing {
 
 const char* toString(ConflictKind kind) {
   switch (kind) {
@@ -55,4 +55,4 @@ std::vector<std::size_t> countByKind(const std::vector<Conflict>& conflicts) {
   return counts;
 }
 
-}  // namespace rail_planner::coordination
+}  // namespace rail_planner::timing
