@@ -5,6 +5,7 @@
 
 #include "rail_planner/common/types.hpp"
 #include "rail_planner/track/kinematics.hpp"
+#include "rail_planner/track/session_settings.hpp"
 #include "rail_planner/track/track_map.hpp"
 
 namespace rail_planner::track {
@@ -25,6 +26,7 @@ struct WorkshopConfig {
   TrackMap track;
   Kinematics kinematics;
   std::vector<RobotSpec> fleet;
+  SessionSettings session;      ///< the optional `session:` section
 };
 
 }  // namespace rail_planner::track

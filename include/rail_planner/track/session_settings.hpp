@@ -1,0 +1,30 @@
+#pragma once
+
+#include <optional>
+
+namespace rail_planner::track {
+
+/**
+ * The optional `session:` section of a workshop file: how a fleet session
+ * runs the coordinator on this workshop. Plain values as the file gives them
+ * (nullopt: not in the file, the session's default applies); the session
+ * module turns them into its options and checks nothing else is needed.
+ *
+ *   session: {horizon_s: 60, roll_period_s: 30, late_tolerance_s: 2.0}
+ */
+struct SessionSettings {
+  /// Rolling-horizon window in seconds (> 0); absent: whole plans.
+  std::optional<double> horizon_s;
+  /// How often the session rolls the window on (> 0; default horizon_s / 2).
+  std::optional<double> roll_period_s;
+  /// Execution monitor: a robot reported this much behind its windows (> 0 s) is late.
+  std::optional<double> late_tolerance_s;
+  /// Execution monitor: a robot reported this much ahead of its windows (> 0 s) is ahead.
+  std::optional<double> ahead_tolerance_s;
+  /// Wall-clock budget of one session call (an event or a roll), seconds > 0.
+  std::optional<double> call_deadline_s;
+  /// Wall-clock limit of one planner search, seconds > 0.
+  std::optional<double> planner_time_limit_s;
+};
+
+}  // namespace rail_planner::track
