@@ -98,6 +98,9 @@ if(RAIL_PLANNER_BUILD_CLI)
 endif()
 
 # ------------------------------------------------------------ ROS and LCM ---
+if(RAIL_PLANNER_WITH_ROS OR RAIL_PLANNER_WITH_LCM)
+  add_subdirectory(adapters)  # what both adapters share, without ROS or LCM
+endif()
 if(RAIL_PLANNER_WITH_ROS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ros/CMakeLists.txt)
   add_subdirectory(ros)
 endif()
