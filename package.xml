@@ -29,6 +29,7 @@
 
   <test_depend>gtest</test_depend>
   <test_depend condition="$ROS_VERSION == 1">rostest</test_depend>
+  <test_depend condition="$ROS_VERSION == 1">rospy</test_depend>
 
   <export>
     <build_type>cmake</build_type>
