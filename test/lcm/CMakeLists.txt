@@ -1,0 +1,60 @@
+# The LCM side (lcm/), built when lcm and lcm-gen are found. Everything here is
+# labelled `lcm` (ctest -L lcm); the multicast test also `netns`, the Java one
+# also `java`.
+if(NOT TARGET rail_planner_lcm_bridge)
+  return()
+endif()
+set_property(DIRECTORY APPEND PROPERTY LABELS lcm)
+
+# Conversions and memq:// round trips: real LCM, in process, no sockets.
+rail_planner_add_test(lcm_test SOURCES
+  lcm_conversions_test.cpp
+  memq_test.cpp
+  LIBS rail_planner::lcm_bridge)
+
+# The network-namespace harness (test/netns_run.sh), checked on its own.
+add_test(NAME netns_harness COMMAND ${PROJECT_SOURCE_DIR}/test/netns_selftest.sh)
+set_tests_properties(netns_harness PROPERTIES LABELS "netns" TIMEOUT 60)
+
+# udpm:// between two processes, inside a namespace the test makes.
+add_executable(lcm_udpm_peer lcm_udpm_peer.cpp)
+target_link_libraries(lcm_udpm_peer PRIVATE rail_planner::lcm_bridge)
+add_dependencies(lcm_udpm_peer rail_planner_lcmtypes_cpp)
+rail_planner_set_warnings(lcm_udpm_peer)
+add_test(NAME lcm_udpm_round_trip
+  COMMAND ${PROJECT_SOURCE_DIR}/test/netns_run.sh --timeout 40 --
+          ${CMAKE_CURRENT_SOURCE_DIR}/udpm_round_trip.sh $<TARGET_FILE:lcm_udpm_peer>)
+set_tests_properties(lcm_udpm_round_trip PROPERTIES LABELS "netns" TIMEOUT 60)
+
+# LCM's Java implementation decodes our messages (the wire format is standard).
+find_package(Java 1.8 COMPONENTS Development QUIET)
+find_file(RAIL_PLANNER_LCM_JAR lcm.jar PATHS /usr/share/java NO_DEFAULT_PATH)
+add_executable(lcm_java_interop lcm_java_interop.cpp)
+target_link_libraries(lcm_java_interop PRIVATE rail_planner::lcmtypes)
+add_dependencies(lcm_java_interop rail_planner_lcmtypes_cpp)
+rail_planner_set_warnings(lcm_java_interop)
+if(Java_JAVAC_EXECUTABLE AND Java_JAVA_EXECUTABLE AND RAIL_PLANNER_LCM_JAR)
+  set(java_dir ${CMAKE_CURRENT_BINARY_DIR}/java)
+  set(java_sources ${CMAKE_CURRENT_SOURCE_DIR}/java/LcmInterop.java)
+  foreach(type ${RAIL_PLANNER_LCM_TYPES})
+    list(APPEND java_sources ${java_dir}/src/rail_planner_lcm/${type}.java)
+  endforeach()
+  add_custom_command(OUTPUT ${java_dir}/classes.stamp
+    COMMAND ${CMAKE_COMMAND} -E remove_directory ${java_dir}/src ${java_dir}/classes
+    COMMAND ${LCM_GEN} --java --jpath ${java_dir}/src ${RAIL_PLANNER_LCM_TYPE_FILES}
+    COMMAND ${Java_JAVAC_EXECUTABLE} -nowarn -d ${java_dir}/classes -cp ${RAIL_PLANNER_LCM_JAR} ${java_sources}
+    COMMAND ${CMAKE_COMMAND} -E touch ${java_dir}/classes.stamp
+    DEPENDS ${RAIL_PLANNER_LCM_TYPE_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/java/LcmInterop.java
+    COMMENT "lcm-gen --java and javac: the Java side of the interop test")
+  add_custom_target(lcm_java_classes ALL DEPENDS ${java_dir}/classes.stamp)
+  add_test(NAME lcm_java_interop
+    COMMAND ${CMAKE_COMMAND} -DCPP=$<TARGET_FILE:lcm_java_interop> -DJAVA=${Java_JAVA_EXECUTABLE}
+            -DCLASSPATH=${RAIL_PLANNER_LCM_JAR}:${java_dir}/classes -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/java_interop
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/java_interop.cmake)
+else()
+  # Visible in every ctest run, never silently absent: install default-jdk-headless and liblcm-java.
+  add_test(NAME lcm_java_interop COMMAND ${CMAKE_COMMAND} -E echo
+           "lcm_java_interop skipped: javac, java or /usr/share/java/lcm.jar missing at configure time")
+  set_tests_properties(lcm_java_interop PROPERTIES SKIP_REGULAR_EXPRESSION "skipped")
+endif()
+set_tests_properties(lcm_java_interop PROPERTIES LABELS "java" TIMEOUT 60)
