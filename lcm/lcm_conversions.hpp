@@ -34,40 +34,65 @@ using rail_planner_adapters::RobotTdoaCycle;
 /// The `utime` standing for +inf (open-ended, none).
 inline constexpr std::int64_t kNeverUtime = station_visit_t::OPEN_ENDED;
 
+/// @param utime microseconds since the Unix epoch
+/// @param epoch_unix_s the plan epoch
 /// @return plan seconds of `utime` (negative before the epoch; +inf for kNeverUtime)
 /// @throw std::invalid_argument on an epoch that is not finite and >= 0
 rail_planner::common::Time toPlanTime(std::int64_t utime, double epoch_unix_s);
 
+/// @param t plan seconds
+/// @param epoch_unix_s the plan epoch
 /// @return the `utime` of plan time t (kNeverUtime for +inf), or why not: NaN,
 ///         -inf, or a time beyond the int64 microsecond range
 /// @throw std::invalid_argument on an epoch that is not finite and >= 0
 Expected<std::int64_t> toUtime(rail_planner::common::Time t, double epoch_unix_s);
 
 /// A robot's state from RAIL_PLANNER_STATE.
+/// @param msg the message
+/// @param map the track (station ids)
+/// @param epoch_unix_s the plan epoch
 /// @return the report, or why not (rail_planner_adapters::toRobotReport)
 Expected<RobotReport> fromLcm(const robot_state_t& msg, const rail_planner::track::TrackMap& map,
                               double epoch_unix_s);
-/// The message of a report. @return the message, or why not
+/// The message of a report.
+/// @param report the report
+/// @param map the track (station ids)
+/// @param epoch_unix_s the plan epoch
+/// @return the message, or why not (rail_planner_adapters::toFields, a bad time)
 Expected<robot_state_t> toLcm(const RobotReport& report, const rail_planner::track::TrackMap& map,
                               double epoch_unix_s);
 
 /// A reservation from RAIL_PLANNER_RESERVATION_<id> (the robot's side).
+/// @param msg the message
+/// @param map the track (station ids)
+/// @param epoch_unix_s the plan epoch
 /// @return the plan, or why not (rail_planner_adapters::toReservedPlan; counts
 ///         that disagree with the arrays; a negative plan id)
 Expected<ReservedPlan> fromLcm(const reservation_t& msg, const rail_planner::track::TrackMap& map,
                                double epoch_unix_s);
-/// The message of a reservation, issued at `issued_utime`.
+/// The message of a reservation.
+/// @param plan the plan
+/// @param map the track (station ids)
+/// @param epoch_unix_s the plan epoch
+/// @param issued_utime when it is issued (the message's utime)
 /// @return the message, or why not (rail_planner_adapters::toFields, a plan id
 ///         beyond int64, a time out of range)
 Expected<reservation_t> toLcm(const ReservedPlan& plan, const rail_planner::track::TrackMap& map,
                               double epoch_unix_s, std::int64_t issued_utime);
 
 /// A TDOA cycle from RAIL_PLANNER_TDOA.
+/// @param msg the message
+/// @param anchors the configured anchors (the message names their ids)
+/// @param epoch_unix_s the plan epoch
 /// @return the cycle, or why not (rail_planner_adapters::toTdoaCycle; counts
 ///         that disagree with the arrays)
 Expected<RobotTdoaCycle> fromLcm(const tdoa_cycle_t& msg, const rail_planner::uwb::AnchorTable& anchors,
                                  double epoch_unix_s);
-/// The message of a cycle. @return the message, or why not
+/// The message of a cycle.
+/// @param cycle the cycle (pair indices are columns of `anchors`)
+/// @param anchors the anchor table (ids)
+/// @param epoch_unix_s the plan epoch
+/// @return the message, or why not (rail_planner_adapters::toFields, a bad time)
 Expected<tdoa_cycle_t> toLcm(const RobotTdoaCycle& cycle, const rail_planner::uwb::AnchorTable& anchors,
                              double epoch_unix_s);
 

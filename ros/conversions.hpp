@@ -59,7 +59,11 @@ Expected<DeliveryOrder> fromRos(const rail_planner::DeliveryTask& msg,
                                 const rail_planner::track::WorkshopConfig& workshop, double epoch_unix_s,
                                 rail_planner::common::Time now);
 
-/// The message of an order. @return the message, or why not (a bad index or time)
+/// The message of an order.
+/// @param order the order
+/// @param map the track (station ids)
+/// @param epoch_unix_s the plan epoch
+/// @return the message, or why not (a bad index or time)
 Expected<rail_planner::DeliveryTask> toRos(const DeliveryOrder& order, const rail_planner::track::TrackMap& map,
                                            double epoch_unix_s);
 
@@ -75,7 +79,11 @@ Expected<rail_planner::DeliveryTask> toRos(const DeliveryOrder& order, const rai
 Expected<RobotTdoaCycle> fromRos(const rail_planner::TdoaCycle& msg, const rail_planner::uwb::AnchorTable& anchors,
                                  double epoch_unix_s);
 
-/// The message of a cycle, in frame `frame_id`.
+/// The message of a cycle.
+/// @param cycle the cycle (pair indices are columns of `anchors`)
+/// @param anchors the anchor table (ids)
+/// @param epoch_unix_s the plan epoch
+/// @param frame_id header.frame_id: the anchors' frame
 /// @return the message, or why not (rail_planner_adapters::toFields, a bad time)
 Expected<rail_planner::TdoaCycle> toRos(const RobotTdoaCycle& cycle, const rail_planner::uwb::AnchorTable& anchors,
                                         double epoch_unix_s, const std::string& frame_id);
@@ -83,11 +91,18 @@ Expected<rail_planner::TdoaCycle> toRos(const RobotTdoaCycle& cycle, const rail_
 // ------------------------------------------------------------- RobotStatus --
 
 /// A report from `robots/status`.
+/// @param msg the message
+/// @param map the track (station ids)
+/// @param epoch_unix_s the plan epoch
 /// @return the report, or why not (rail_planner_adapters::toRobotReport)
 Expected<RobotReport> fromRos(const rail_planner::RobotStatus& msg, const rail_planner::track::TrackMap& map,
                               double epoch_unix_s);
 
-/// The message of a report. @return the message, or why not
+/// The message of a report.
+/// @param report the report
+/// @param map the track (station ids)
+/// @param epoch_unix_s the plan epoch
+/// @return the message, or why not (rail_planner_adapters::toFields, a bad time)
 Expected<rail_planner::RobotStatus> toRos(const RobotReport& report, const rail_planner::track::TrackMap& map,
                                           double epoch_unix_s);
 
@@ -107,17 +122,26 @@ Expected<rail_planner::ReservedPath> toRos(const ReservedPlan& plan, const rail_
                                            double epoch_unix_s, const ros::Time& issued, const std::string& frame_id);
 
 /// A reservation from a message (a robot's side, and the tests' validator).
+/// @param msg the message
+/// @param map the track (station ids)
+/// @param epoch_unix_s the plan epoch
 /// @return the plan, or why not (rail_planner_adapters::toReservedPlan, open_ended
 ///         and t_out disagreeing)
 Expected<ReservedPlan> fromRos(const rail_planner::ReservedPath& msg, const rail_planner::track::TrackMap& map,
                                double epoch_unix_s);
 
-/// Every robot's reservation in one message; the first failure is the answer.
+/// Every robot's reservation in one message.
+/// @param plans one per robot
+/// @param map, epoch_unix_s, issued, frame_id as for one ReservedPath
+/// @return the message, or the first plan's failure
 Expected<rail_planner::ReservedPaths> toRos(const std::vector<ReservedPlan>& plans,
                                             const rail_planner::track::TrackMap& map, double epoch_unix_s,
                                             const ros::Time& issued, const std::string& frame_id);
 
-/// The reservations of a ReservedPaths; the first failure is the answer.
+/// The reservations of a ReservedPaths.
+/// @param msg the message
+/// @param map, epoch_unix_s as for one ReservedPath
+/// @return the plans, or the first path's failure
 Expected<std::vector<ReservedPlan>> fromRos(const rail_planner::ReservedPaths& msg,
                                             const rail_planner::track::TrackMap& map, double epoch_unix_s);
 

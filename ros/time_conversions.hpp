@@ -15,10 +15,14 @@ namespace rail_planner_ros {
  * maps to and from common::kInfiniteTime.
  */
 
+/// @param stamp a ROS time
+/// @param epoch_unix_s the plan epoch
 /// @return plan seconds of `stamp` (negative before the epoch; +inf for ros::TIME_MAX)
 /// @throw std::invalid_argument when the epoch is not finite or outside ROS's time range
 rail_planner::common::Time toPlanTime(const ros::Time& stamp, double epoch_unix_s);
 
+/// @param t plan seconds
+/// @param epoch_unix_s the plan epoch
 /// @return the ROS time of plan time t (ros::TIME_MAX for +inf), or why not:
 ///         NaN, -inf, or a time outside ROS's range [0, 2^32) s
 /// @throw std::invalid_argument when the epoch is not finite or outside ROS's time range

@@ -1,7 +1,6 @@
 #include "rail_planner_adapters/delivery_order.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -54,10 +53,7 @@ Expected<DeliveryOrder> toDeliveryOrder(const DeliveryOrderFields& fields,
   }
   if (fields.priority > 0) order.priority = fields.priority;
   const double release = fields.release_time.value_or(now);
-  if (!std::isfinite(release)) return aboutTask(fields.task_id, "release_time is not finite");
-  if (release < 0.0) {
-    return aboutTask(fields.task_id, "release_time is ", -release, " s before the plan epoch");
-  }
+  if (auto error = internal::checkPlanTime("release_time", release)) return aboutTask(fields.task_id, error->message);
   order.release_time = release;
   return order;
 }

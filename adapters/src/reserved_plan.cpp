@@ -23,8 +23,7 @@ ConversionError aboutPlan(rail_planner::common::RobotId robot, const Parts&... p
 std::optional<ConversionError> checkVisitTimes(const VisitFields& visit, std::size_t k, std::size_t n,
                                                double previous_t_out) {
   const std::string name = "visit " + std::to_string(k) + " (station " + std::to_string(visit.station) + ")";
-  if (!std::isfinite(visit.t_in)) return conversionError(name, ": t_in is not finite");
-  if (visit.t_in < 0.0) return conversionError(name, ": t_in is ", -visit.t_in, " s before the plan epoch");
+  if (auto error = internal::checkPlanTime(name + ": t_in", visit.t_in)) return error;
   if (std::isnan(visit.t_out) || visit.t_out < visit.t_in) {
     return conversionError(name, ": t_out ", visit.t_out, " is before t_in ", visit.t_in);
   }

@@ -1,6 +1,5 @@
 #include "rail_planner_adapters/robot_report.hpp"
 
-#include <cmath>
 #include <string>
 
 #include "internal/checks.hpp"
@@ -21,9 +20,7 @@ std::optional<ConversionError> checkNumbers(RobotCondition condition, double spe
   if (delay_s != 0.0 && condition != RobotCondition::Late) {
     return conversionError("delay_s ", delay_s, " on a report that is not LATE (it is ", toString(condition), ")");
   }
-  if (!std::isfinite(time)) return conversionError("stamp is not finite");
-  if (time < 0.0) return conversionError("stamp is ", -time, " s before the plan epoch");
-  return std::nullopt;
+  return internal::checkPlanTime("stamp", time);
 }
 
 std::optional<RobotCondition> conditionFromCode(int code) {

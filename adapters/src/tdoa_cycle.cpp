@@ -57,12 +57,6 @@ Expected<Eigen::MatrixXd> covarianceOf(const std::vector<double>& values, std::s
   return q;
 }
 
-std::optional<ConversionError> checkTime(double time) {
-  if (!std::isfinite(time)) return conversionError("stamp is not finite");
-  if (time < 0.0) return conversionError("stamp is ", -time, " s before the plan epoch");
-  return std::nullopt;
-}
-
 }  // namespace
 
 Expected<RobotTdoaCycle> toTdoaCycle(const TdoaCycleFields& fields, const rail_planner::uwb::AnchorTable& anchors) {
@@ -73,7 +67,7 @@ Expected<RobotTdoaCycle> toTdoaCycle(const TdoaCycleFields& fields, const rail_p
                                         ", " + std::to_string(fields.anchor_b.size()) + " and " + std::to_string(m) +
                                         " entries (they must match)");
   }
-  if (auto error = checkTime(fields.time)) return aboutCycle(fields.robot, error->message);
+  if (auto error = internal::checkPlanTime("stamp", fields.time)) return aboutCycle(fields.robot, error->message);
   RobotTdoaCycle cycle;
   cycle.robot = fields.robot;
   cycle.time = fields.time;

@@ -12,6 +12,11 @@ rail_planner_add_test(ros_test SOURCES
   time_conversions_test.cpp
   LIBS rail_planner::ros)
 
+# The devel space: rospack, rosmsg, rossrv and the Python messages work from it.
+add_test(NAME ros_devel_space
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/devel_space_test.sh ${CATKIN_DEVEL_PREFIX} ${PROJECT_SOURCE_DIR})
+set_tests_properties(ros_devel_space PROPERTIES ENVIRONMENT "ROS_HOME=${CMAKE_BINARY_DIR}/ros_home" TIMEOUT 60)
+
 # rostest: a real master (rostest starts one on a free port), our messages
 # through a real topic and a Python relay (the plumbing phase 2's node tests
 # use). catkin registers it with ctest as _ctest_rail_planner_rostest_...

@@ -55,6 +55,8 @@ Expected<DeliveryOrder> toDeliveryOrder(const DeliveryOrderFields& fields,
                                         rail_planner::common::Time now);
 
 /// The message form of an order (release_time always set).
+/// @param order the order
+/// @param map the track
 /// @return the fields, or why not: a station index outside the map
 Expected<DeliveryOrderFields> toFields(const DeliveryOrder& order, const rail_planner::track::TrackMap& map);
 

@@ -50,14 +50,20 @@ Expected<RailPosition> toRailPosition(const RailPositionFields& fields,
 
 /**
  * The message form of a position.
+ * @param position the position
+ * @param map the track
  * @return the fields, or why not: an index outside the map, a segment that
  *         does not join `from` and `to`, an offset outside the segment
  */
 Expected<RailPositionFields> toFields(const RailPosition& position,
                                       const rail_planner::track::TrackMap& map);
 
-/// The point in the plane: the station, or the point offset_m along the
-/// segment. nullopt for Kind::Unknown or indices outside the map.
+/// The point in the plane.
+/// @param position the position
+/// @param map the track
+/// @return the station, or the point offset_m along the segment (on the
+///         straight line between its stations); nullopt for Kind::Unknown or
+///         indices outside the map
 std::optional<rail_planner::common::Point2> pointOf(const RailPosition& position,
                                                     const rail_planner::track::TrackMap& map);
 

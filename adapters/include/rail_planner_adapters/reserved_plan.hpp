@@ -63,6 +63,8 @@ std::optional<rail_planner::coordination::Strategy> strategyFromCode(int code);
 
 /**
  * Checks a message's reservation and resolves its stations.
+ * @param fields the message's content
+ * @param map the track
  * @return the plan, or why not: unknown codes, a priority < 0, no visits, an
  *         unknown station, consecutive stations not joined by a segment, a
  *         t_in that is not finite or before the plan epoch, t_out < t_in, times
@@ -74,6 +76,8 @@ Expected<ReservedPlan> toReservedPlan(const ReservedPlanFields& fields, const ra
 
 /**
  * The message form of a plan: station ids, the same times.
+ * @param plan the plan
+ * @param map the track
  * @return the fields, or why not: a station index outside the map, pass_after
  *         neither empty nor one list per visit, and the content checks of
  *         toReservedPlan

@@ -48,6 +48,8 @@ struct RobotReportFields {
 
 /**
  * Checks a message's report and resolves it against the map.
+ * @param fields the message's content
+ * @param map the track
  * @return the report, or why not: an unknown condition code, a bad position
  *         (see toRailPosition), a speed or delay that is negative or not
  *         finite, a delay on a report that is not Late, a time that is not
@@ -55,7 +57,10 @@ struct RobotReportFields {
  */
 Expected<RobotReport> toRobotReport(const RobotReportFields& fields, const rail_planner::track::TrackMap& map);
 
-/// The message form of a report; fails on the same conditions as toRobotReport.
+/// The message form of a report.
+/// @param report the report
+/// @param map the track
+/// @return the fields, or why not (the conditions of toRobotReport)
 Expected<RobotReportFields> toFields(const RobotReport& report, const rail_planner::track::TrackMap& map);
 
 }  // namespace rail_planner_adapters

@@ -47,6 +47,8 @@ Expected<RobotTdoaCycle> toTdoaCycle(const TdoaCycleFields& fields, const rail_p
 /**
  * The message form of a cycle: anchor ids from the table; the covariance as m
  * variances when it is diagonal, else all m*m entries.
+ * @param cycle the cycle (pair indices are columns of `anchors`)
+ * @param anchors the anchor table
  * @return the fields, or why not: a column outside the table, sizes that do
  *         not match, and the content checks of toTdoaCycle
  */

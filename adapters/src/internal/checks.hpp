@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "rail_planner/common/types.hpp"
@@ -28,5 +29,13 @@ inline Expected<rail_planner::common::StationId> stationId(const rail_planner::t
 
 /// True for a finite value that is not negative.
 inline bool finiteNonNegative(double value) { return std::isfinite(value) && value >= 0.0; }
+
+/// A plan time from a message must be finite and not before the plan epoch:
+/// nullopt, or "<what> is not finite" / "<what> is 3 s before the plan epoch".
+inline std::optional<ConversionError> checkPlanTime(const std::string& what, double t) {
+  if (!std::isfinite(t)) return conversionError(what, " is not finite");
+  if (t < 0.0) return conversionError(what, " is ", -t, " s before the plan epoch");
+  return std::nullopt;
+}
 
 }  // namespace rail_planner_adapters::internal
