@@ -1,7 +1,9 @@
-# What the ROS and LCM adapters share (adapters/), built when either is on.
+# What the ROS and LCM adapters share (adapters/), built when either is on;
+# labelled `adapters` (ctest -L adapters).
 if(NOT TARGET rail_planner_adapters)
   return()
 endif()
+set_property(DIRECTORY APPEND PROPERTY LABELS adapters)
 rail_planner_add_test(adapters_test SOURCES
   delivery_order_test.cpp
   rail_position_test.cpp
