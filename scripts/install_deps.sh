@@ -8,7 +8,7 @@ PACKAGES=(
   ros-core-dev ros-std-msgs ros-geometry-msgs ros-visualization-msgs catkin
   python3-rostopic python3-roslaunch python3-rostest python3-rosbag rosbash
   libeigen3-dev libboost-graph-dev libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev
-  liblcm-dev liblcm-bin libglib2.0-dev liblcm-java
+  liblcm-dev liblcm-bin libglib2.0-dev liblcm-java default-jdk-headless
   libcli11-dev nlohmann-json3-dev librsvg2-bin
   clang libclang-rt-14-dev
 )
