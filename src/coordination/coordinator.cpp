@@ -481,6 +481,7 @@ struct Coordinator::State {
     planning::TimeWindowPlanner::Options limits;
     limits.time_limit_s = options.planner_time_limit_s;
     limits.max_expansions = options.planner_max_expansions;
+    limits.interrupt_flag = options.interrupt_flag;
     const auto planned = may_replan ? planner->plan(request, table, limits)
                                     : planning::TimeWindowPlanner::Result{};
     if (!may_replan) {
@@ -822,6 +823,7 @@ struct Coordinator::State {
       planning::TimeWindowPlanner::Options limits;
       limits.time_limit_s = options.planner_time_limit_s;
       limits.max_expansions = options.planner_max_expansions;
+      limits.interrupt_flag = options.interrupt_flag;
       const auto planned = planner->plan(request, table, limits);
       if (!planned) continue;
       const auto timed = scheduleFixedRoute(*map, model, table, anchor, planned.itinerary.route(),

@@ -5,6 +5,7 @@ rail_planner_add_test(coordination_test SOURCES
   scenario_test.cpp
   events_test.cpp
   horizon_test.cpp
+  coordinator_hooks_test.cpp
   fab_faults_test.cpp
   spacetime_svg_test.cpp)
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <map>
 #include <memory>
 #include <optional>
@@ -141,6 +142,14 @@ struct CoordinatorOptions {
   std::size_t planner_max_expansions = 0;
   /// Goal tables the planner caches (0: the planner's default for the map).
   std::size_t goal_cache_capacity = 0;
+  /// Polled by every planner search the coordinator runs
+  /// (TimeWindowPlanner::Options::interrupt_flag). While it is raised the
+  /// searches end at once (PlanStatus::Interrupted), so a call finishes with
+  /// what needs no search: delay waiting on the robot's route, else a hold
+  /// where it stands (the cascade queues the robots that meet it, as after
+  /// any failed search). Not owned: it must outlive the coordinator and its
+  /// copies. nullptr: none.
+  const std::atomic<bool>* interrupt_flag = nullptr;
   /// Replanning searches only for routes that arrive no later than delay
   /// waiting (the planner's deadline = delay waiting's arrival): the decision
   /// is the same (the rule takes the earlier, ties the shorter), the search
