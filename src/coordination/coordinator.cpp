@@ -1666,6 +1666,73 @@ CoordinationReport Coordinator::coordinate(const std::vector<Request>& requests)
   return report;
 }
 
+void Coordinator::adopt(const std::vector<AdoptedRobot>& robots, Time now) {
+  State& s = *state_;
+  const auto fail = [](RobotId id, const std::string& what) {
+    throw std::invalid_argument("[Coordinator::adopt] robot " + std::to_string(id) + ": " + what);
+  };
+  if (!std::isfinite(now)) throw std::invalid_argument("[Coordinator::adopt] now must be finite");
+  std::map<RobotId, RobotRecord> records;
+  std::vector<std::vector<StationIndex>> routes;
+  std::vector<timing::Itinerary> plans;
+  for (const AdoptedRobot& a : robots) {
+    const Request& q = a.request;
+    const timing::Itinerary& it = a.itinerary;
+    if (q.start >= s.map->stationCount() || q.goal >= s.map->stationCount()) {
+      throw std::out_of_range("[Coordinator::adopt] robot " + std::to_string(q.robot) +
+                              ": start or goal outside the map");
+    }
+    for (const timing::Visit& v : it.visits) {
+      if (v.station >= s.map->stationCount()) {
+        throw std::out_of_range("[Coordinator::adopt] robot " + std::to_string(q.robot) +
+                                ": a visit outside the map");
+      }
+    }
+    if (q.priority < 1) fail(q.robot, "priority must be >= 1 (0 is for faults)");
+    if (!std::isfinite(q.release_time)) fail(q.robot, "release must be finite");
+    if (records.count(q.robot)) fail(q.robot, "duplicate robot id");
+    if (it.empty()) fail(q.robot, "empty itinerary");
+    if (it.start() != q.start) fail(q.robot, "the itinerary does not start at its start");
+    if (it.visits.back().t_out != kInfiniteTime) fail(q.robot, "the itinerary does not end open-ended");
+    if (a.status == RobotStatus::Planned) {
+      if (it.goal() != q.goal) fail(q.robot, "a planned itinerary must end at its goal");
+    } else if (a.status != RobotStatus::Held && a.status != RobotStatus::NoRoute) {
+      fail(q.robot, std::string("cannot adopt a robot that is ") + toString(a.status));
+    }
+    RobotRecord r;
+    r.request = q;
+    r.priority = q.priority;
+    r.status = a.status;
+    r.strategy = a.status == RobotStatus::Planned ? Strategy::Initial : Strategy::Hold;
+    r.itinerary = it;
+    if (a.status == RobotStatus::Planned) r.intended_route = it.route();
+    routes.push_back(it.route());
+    plans.push_back(it);
+    records.emplace(q.robot, std::move(r));
+  }
+  // Conflicts are looked for in the new state (its window, its held robots);
+  // the old one comes back when there are any.
+  reservation::ReservationTable table(*s.map, s.kinematics);
+  Time window_end = s.windowed() ? now + s.options.horizon_s : kInfiniteTime;
+  std::swap(s.robots, records);
+  std::swap(s.table, table);
+  std::swap(s.window_end, window_end);
+  const auto conflicts = s.detectAll(plans);
+  if (!conflicts.empty()) {
+    std::swap(s.robots, records);
+    std::swap(s.table, table);
+    std::swap(s.window_end, window_end);
+    throw std::invalid_argument("[Coordinator::adopt] the plans conflict: " +
+                                conflicts.front().describe(*s.map) +
+                                (conflicts.size() > 1 ? " (and " + std::to_string(conflicts.size() - 1) +
+                                                            " more)"
+                                                      : ""));
+  }
+  s.now = now;
+  s.ensurePlanner(routes);
+  for (const auto& [id, r] : s.robots) s.reserve(r.itinerary);
+}
+
 EventResult Coordinator::robotLate(RobotId robot, StationIndex where, Duration delay,
                                    std::optional<Time> now) {
   State& s = *state_;

@@ -175,6 +175,19 @@ struct CoordinatorOptions {
   double horizon_s = common::kInfiniteTime;
 };
 
+/// A robot's plan as Coordinator::adopt() takes it.
+struct AdoptedRobot {
+  /// The robot's task: start = the first visit's station, goal, priority (>= 1),
+  /// release (the earliest it may move), name.
+  Request request;
+  /// Its plan, kept bit for bit (metrics included).
+  timing::Itinerary itinerary;
+  /// Planned (the itinerary ends parked at request.goal), Held (it stands
+  /// open-ended where the itinerary ends, retried at the next event) or
+  /// NoRoute (it stands open-ended at its start for good).
+  RobotStatus status = RobotStatus::Planned;
+};
+
 /**
  * The paper's conflict coordination (Section 2.1.4, ERRATA 10-12) as a stateful
  * fleet coordinator with incremental events.
@@ -282,6 +295,25 @@ class Coordinator {
    * @throw std::out_of_range on a station index outside the map
    */
   CoordinationReport coordinate(const std::vector<Request>& requests);
+
+  /**
+   * Takes a fleet's plan as it is (e.g. a session seeded from a plan file)
+   * instead of coordinating one: every itinerary becomes its robot's plan
+   * bit for bit and is reserved (with a horizon: the window now + horizon_s),
+   * the plans' routes weight the planner's occupancy as coordinate()'s
+   * classic routes do, and the fleet is taken as of `now` (events may not be
+   * earlier). Replaces any state, like coordinate(). Checks everything
+   * before changing anything.
+   * @param robots one per robot; ids unique
+   * @param now the time the plan is taken at (finite)
+   * @throw std::invalid_argument on duplicate ids, a priority < 1, a
+   *        non-finite now or release, an empty itinerary, one that does not
+   *        start at request.start, a status other than Planned / Held /
+   *        NoRoute, a plan that does not end open-ended (for Planned: at
+   *        request.goal), or plans that conflict with each other
+   * @throw std::out_of_range on a station index outside the map
+   */
+  void adopt(const std::vector<AdoptedRobot>& robots, common::Time now);
 
   /**
    * A robot reports that it will leave a station later than planned.
