@@ -47,7 +47,9 @@ void runFleet(const FleetArguments& args) {
   document.config = args.config;
   document.kinematics = config.kinematics;
   for (const planning::RobotPlan& robot : plan.robots) {
-    document.robots.push_back(io::PlannedRobot{robot.itinerary, planning::toString(robot.status)});
+    const io::PlanOutcome outcome = io::planStatus(robot.status);
+    document.robots.push_back(io::PlannedRobot{robot.itinerary, outcome.status, outcome.reason,
+                                               common::kNoStation});
   }
   if (!args.out.empty()) {
     std::ofstream out(args.out);

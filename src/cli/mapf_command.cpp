@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "rail_planner/io/plan_status.hpp"
 #include "rail_planner/planning/mapf_mode.hpp"
 #include "rail_planner/track/moving_ai_loader.hpp"
 
@@ -49,11 +50,14 @@ nlohmann::ordered_json toJson(const planning::MapfResult& result, const MapfArgu
       path.push_back({entry.cell.x, entry.cell.y, entry.t_in,
                       entry.t_out ? json(*entry.t_out) : json(nullptr)});
     }
-    agents.push_back({{"id", agent.id},
-                      {"start", {agent.start.x, agent.start.y}},
-                      {"goal", {agent.goal.x, agent.goal.y}},
-                      {"status", planning::toString(agent.status)},
-                      {"path", std::move(path)}});
+    const io::PlanOutcome outcome = io::planStatus(agent.status);  // plan.json's status set
+    json entry{{"id", agent.id},
+               {"start", {agent.start.x, agent.start.y}},
+               {"goal", {agent.goal.x, agent.goal.y}},
+               {"status", io::toString(outcome.status)}};
+    if (!outcome.reason.empty()) entry["reason"] = outcome.reason;
+    entry["path"] = std::move(path);
+    agents.push_back(std::move(entry));
   }
   return json{{"solved", result.solved},
           {"soc", result.soc},

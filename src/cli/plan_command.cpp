@@ -374,8 +374,8 @@ void runPlan(const PlanArgs& args) {
   for (const auto id : coordinator.robots()) {
     io::PlannedRobot robot;
     robot.itinerary = coordinator.itinerary(id);
-    const auto status = coordinator.status(id);
-    robot.status = status == coordination::RobotStatus::Planned ? "success" : coordination::toString(status);
+    robot.status = io::planStatus(coordinator.status(id)).status;
+    robot.goal = coordinator.request(id).goal;
     document.robots.push_back(robot);
   }
   {

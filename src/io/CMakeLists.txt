@@ -5,4 +5,5 @@ target_sources(rail_planner_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/spacetime_svg.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/svg_plot.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/track_svg.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/plan_json.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/plan_json.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/plan_status.cpp)

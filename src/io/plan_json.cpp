@@ -232,7 +232,21 @@ class Reader {
     timing::Itinerary& it = robot.itinerary;
     if (const auto id = integer(node, "id", path)) it.robot = *id;
     if (const auto priority = smallInteger(node, "priority", path)) it.priority = *priority;
-    if (const auto status = string(node, "status", path)) robot.status = *status;
+    if (const auto status = string(node, "status", path)) {
+      if (const auto outcome = parsePlanStatus(*status)) {
+        robot.status = outcome->status;
+        robot.reason = outcome->reason;
+      } else {
+        problem(join(path, "status"), "unknown status \"" + *status +
+                                          "\" (expected success, held, no_route, faulted or stranded)");
+      }
+    }
+    if (const json* reason = member(node, "reason", path, false); reason != nullptr) {
+      if (const auto text = string(node, "reason", path)) robot.reason = *text;
+    }
+    if (member(node, "goal", path, false) != nullptr) {
+      if (const auto goal = station(node, "goal", path)) robot.goal = *goal;
+    }
     if (const json* visits = array(node, "visits", path, true)) {
       for (std::size_t v = 0; v < visits->size(); ++v) {
         const std::string visit_path = path + ".visits[" + std::to_string(v) + "]";
@@ -365,16 +379,18 @@ void writePlanJson(std::ostream& out, const PlanDocument& plan, const track::Tra
                                     {"t_in", finiteNumber(visit.t_in, where + " t_in")},
                                     {"t_out", timeOrNull(visit.t_out, where + " t_out")}});
     }
-    robots.push_back(ordered_json{{"id", it.robot},
-                                  {"priority", it.priority},
-                                  {"status", robot.status},
-                                  {"visits", std::move(visits)},
-                                  {"distance", finiteNumber(it.distance_m, who + " distance")},
-                                  {"weighted_distance",
-                                   finiteNumber(it.weighted_distance, who + " weighted_distance")},
-                                  {"time", finiteNumber(it.travel_time, who + " time")},
-                                  {"waiting", finiteNumber(it.waiting, who + " waiting")},
-                                  {"turns", it.turns}});
+    ordered_json entry{{"id", it.robot}, {"priority", it.priority}, {"status", toString(robot.status)}};
+    if (!robot.reason.empty()) entry["reason"] = robot.reason;
+    if (robot.goal != common::kNoStation && (it.empty() || robot.goal != it.goal())) {
+      entry["goal"] = stationId(map, robot.goal, who + " goal");
+    }
+    entry["visits"] = std::move(visits);
+    entry["distance"] = finiteNumber(it.distance_m, who + " distance");
+    entry["weighted_distance"] = finiteNumber(it.weighted_distance, who + " weighted_distance");
+    entry["time"] = finiteNumber(it.travel_time, who + " time");
+    entry["waiting"] = finiteNumber(it.waiting, who + " waiting");
+    entry["turns"] = it.turns;
+    robots.push_back(std::move(entry));
   }
   root["robots"] = std::move(robots);
   if (!plan.closures.empty()) {

@@ -45,7 +45,7 @@ PlanDocument samplePlan() {
   plan.kinematics.turn_angle_deg = 45.0;
 
   PlannedRobot a;
-  a.status = "success";
+  a.status = PlanRobotStatus::Success;
   a.itinerary.robot = 4;
   a.itinerary.priority = 2;
   a.itinerary.visits = {{0, 0.1 + 0.2, 1.3}, {1, 9.3, 11.3}, {2, 19.3, kInfiniteTime}};
@@ -57,7 +57,7 @@ PlanDocument samplePlan() {
   a.itinerary.weighted_distance = 23.456789012345678;
   a.itinerary.turns = 0;
   PlannedRobot b;
-  b.status = "no_route";
+  b.status = PlanRobotStatus::NoRoute;
   b.itinerary.robot = 7;
   b.itinerary.priority = 1;
   plan.robots = {a, b};
@@ -235,6 +235,80 @@ TEST(PlanJsonTest, ReaderReportsEveryProblemAtOnce) {
                           "robots[0].visits[0].station: unknown station id 5",
                           "robots[0].visits[1].t_out: expected a number or null, got a boolean",
                           "robots[1].status: missing required key"}));
+}
+
+TEST(PlanJsonTest, TheStatusSetReasonAndGoalRoundTrip) {
+  const auto map = lineMap();
+  PlanDocument plan = samplePlan();
+  PlannedRobot held;
+  held.status = PlanRobotStatus::Held;
+  held.reason = "goal_blocked";
+  held.goal = 2;
+  held.itinerary.robot = 9;
+  held.itinerary.priority = 3;
+  held.itinerary.visits = {{0, 0.0, kInfiniteTime}};
+  plan.robots.push_back(held);
+  plan.robots[0].goal = 2;  // its visits end there: not written
+  const std::string text = write(plan, map);
+  const auto json = nlohmann::json::parse(text);
+  EXPECT_FALSE(json["robots"][0].contains("goal"));
+  EXPECT_FALSE(json["robots"][0].contains("reason"));
+  EXPECT_EQ(json["robots"][2]["status"], "held");
+  EXPECT_EQ(json["robots"][2]["reason"], "goal_blocked");
+  EXPECT_EQ(json["robots"][2]["goal"], 13);  // the user's station id
+  const PlanDocument back = parsePlanJson(text, "plan.json", map);
+  EXPECT_EQ(back.robots[2].status, PlanRobotStatus::Held);
+  EXPECT_EQ(back.robots[2].reason, "goal_blocked");
+  EXPECT_EQ(back.robots[2].goal, 2u);
+  EXPECT_EQ(back.robots[0].goal, common::kNoStation);
+  EXPECT_EQ(write(back, map), text);
+}
+
+TEST(PlanJsonTest, StatusesOutsideTheSetAreRefusedOlderSpellingsRead) {
+  const auto map = lineMap();
+  EXPECT_EQ(problemsOf(edited([](auto& j) { j["robots"][0]["status"] = "time_limit"; }), map),
+            std::vector<std::string>{"robots[0].status: unknown status \"time_limit\" (expected success, "
+                                     "held, no_route, faulted or stranded)"});
+  EXPECT_EQ(problemsOf(edited([](auto& j) { j["robots"][1]["goal"] = 42; }), map),
+            std::vector<std::string>{"robots[1].goal: unknown station id 42"});
+  // The planner's words, as `fleet` and `mapf` wrote them before the set.
+  const auto old = parsePlanJson(edited([](auto& j) {
+                                   j["robots"][0]["status"] = "window_infeasible";
+                                   j["robots"][1]["status"] = "no_path";
+                                 }),
+                                 "old.json", map);
+  EXPECT_EQ(old.robots[0].status, PlanRobotStatus::Held);
+  EXPECT_EQ(old.robots[0].reason, "window_infeasible");
+  EXPECT_EQ(old.robots[1].status, PlanRobotStatus::NoRoute);
+  EXPECT_EQ(old.robots[1].reason, "");
+}
+
+TEST(PlanStatusTest, EveryOutcomeMapsOntoTheSet) {
+  using planning::PlanStatus;
+  EXPECT_EQ(planStatus(PlanStatus::Success).status, PlanRobotStatus::Success);
+  EXPECT_EQ(planStatus(PlanStatus::NoPath).status, PlanRobotStatus::NoRoute);
+  for (const auto failed : {PlanStatus::GoalBlocked, PlanStatus::StartBlocked, PlanStatus::WindowInfeasible,
+                            PlanStatus::Timeout, PlanStatus::Interrupted}) {
+    const auto outcome = planStatus(failed);
+    EXPECT_EQ(outcome.status, PlanRobotStatus::Held);
+    EXPECT_EQ(outcome.reason, planning::toString(failed));
+    // Read back, the planner's word gives the same outcome.
+    const auto read = parsePlanStatus(planning::toString(failed));
+    ASSERT_TRUE(read);
+    EXPECT_EQ(read->status, PlanRobotStatus::Held);
+  }
+  using coordination::RobotStatus;
+  EXPECT_EQ(planStatus(RobotStatus::Planned).status, PlanRobotStatus::Success);
+  EXPECT_EQ(planStatus(RobotStatus::Held).status, PlanRobotStatus::Held);
+  EXPECT_EQ(planStatus(RobotStatus::Faulted).status, PlanRobotStatus::Faulted);
+  EXPECT_EQ(planStatus(RobotStatus::Stranded).status, PlanRobotStatus::Stranded);
+  EXPECT_EQ(planStatus(RobotStatus::NoRoute).status, PlanRobotStatus::NoRoute);
+  // The coordinator's spellings are the file's (plan.json of `plan` unchanged).
+  for (const auto s : {RobotStatus::Held, RobotStatus::Faulted, RobotStatus::Stranded, RobotStatus::NoRoute}) {
+    EXPECT_STREQ(toString(planStatus(s).status), coordination::toString(s));
+  }
+  EXPECT_FALSE(parsePlanStatus("time_limit"));
+  EXPECT_FALSE(parsePlanStatus("Success"));
 }
 
 TEST(PlanJsonTest, ClosureCauseMayBeOmitted) {

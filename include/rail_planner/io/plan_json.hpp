@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "rail_planner/common/types.hpp"
+#include "rail_planner/io/plan_status.hpp"
 #include "rail_planner/timing/closure.hpp"
 #include "rail_planner/timing/itinerary.hpp"
 #include "rail_planner/track/kinematics.hpp"
@@ -12,10 +14,18 @@
 namespace rail_planner::io {
 
 /// One robot of a plan file: its itinerary (station indices of the map the file
-/// was read against) and the planner's status for it ("success", "no_route", ...).
+/// was read against), its status (the one set, PlanRobotStatus), and the
+/// optional reason and goal.
 struct PlannedRobot {
   timing::Itinerary itinerary;
-  std::string status;
+  PlanRobotStatus status = PlanRobotStatus::Success;
+  /// Why it has no plan, when a planner said (`reason`, e.g. "goal_blocked");
+  /// empty: not written.
+  std::string reason;
+  /// Where it is bound (`goal`), kept when its visits do not end there (a
+  /// held, faulted or stranded robot); kNoStation or the last visit's
+  /// station: not written, the visits end at the goal.
+  common::StationIndex goal = common::kNoStation;
 };
 
 /**
@@ -45,7 +55,8 @@ void writePlanJson(std::ostream& out, const PlanDocument& plan, const track::Tra
 
 /**
  * Reads a plan file strictly: every key of the schema is required (except
- * "closures" and a closure's "cause"), types are checked, station ids must
+ * "closures", a closure's "cause", a robot's "reason" and "goal"), types are
+ * checked, a status must be one of the set (parsePlanStatus()), station ids must
  * exist in `map`, segment closures must name joined stations, robot ids must be
  * unique and the kinematics in range. Keys outside the schema are ignored, so
  * writers may add fields. Itinerary metrics the file does not hold are derived:
