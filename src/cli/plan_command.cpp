@@ -1,8 +1,9 @@
-// `rail_planner plan --config FILE --scenario NAME [--out DIR]`: the main job.
-// Plays a coordination scenario (the paper's Section 3.3 on our map): the
+// `rail_planner plan --config FILE --scenario NAME [--out DIR] [--horizon S]`:
+// the main job. Plays a coordination scenario (the paper's Section 3.3 on our
+// map) through a fleet session (session::runScenario: coordinate, play the
+// events, detect, validate, write plan.json and the pictures) and prints the
 // classic routes and their conflicts, the coordinated plan, the strategy
-// comparison of every decision (Table 7) and the events; writes plan.json and
-// the pictures (routes and space-time diagrams, before and after).
+// comparison of every decision (Table 7) and the events.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -12,19 +13,18 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "cli/commands.hpp"
 #include "rail_planner/common/config_error.hpp"
 #include "rail_planner/coordination/coordinator.hpp"
 #include "rail_planner/coordination/scenario.hpp"
-#include "rail_planner/io/plan_json.hpp"
-#include "rail_planner/io/spacetime_svg.hpp"
-#include "rail_planner/io/svg_document.hpp"
-#include "rail_planner/io/track_svg.hpp"
+#include "rail_planner/session/fleet_session.hpp"
+#include "rail_planner/session/scenario_run.hpp"
+#include "rail_planner/session/session_options.hpp"
 #include "rail_planner/timing/route_timing.hpp"
 #include "rail_planner/track/workshop_loader.hpp"
-#include "rail_planner/validation/validator.hpp"
 
 namespace rail_planner::cli {
 namespace {
@@ -42,6 +42,7 @@ struct PlanArgs {
   std::string scenario;
   std::string out;
   bool list_conflicts = false;
+  std::optional<double> horizon_s;
 };
 
 std::string fixed(double value, int digits = 1) {
@@ -101,33 +102,10 @@ std::string routeText(const track::TrackMap& map, const track::Kinematics& kinem
   return text;
 }
 
-/// One itinerary per robot for the pictures: the pieces of a robot that stopped
-/// on a segment and drove on are joined (the stations are consecutive).
-std::vector<timing::Itinerary> joinPieces(const std::vector<timing::Itinerary>& plans) {
-  std::vector<timing::Itinerary> joined;
-  for (const auto& it : plans) {
-    if (!joined.empty() && joined.back().robot == it.robot) {
-      auto& last = joined.back();
-      last.visits.insert(last.visits.end(), it.visits.begin(), it.visits.end());
-      last.arrival = it.arrival;
-      last.travel_time = it.travel_time;
-      last.distance_m += it.distance_m;
-      last.waiting += it.waiting;
-      continue;
-    }
-    joined.push_back(it);
-  }
-  return joined;
-}
-
-std::string robotName(const Coordinator& c, common::RobotId id) {
-  const auto& request = c.request(id);
-  return request.name.empty() ? "r" + std::to_string(id) : request.name;
-}
-
-void printPlanTable(std::ostream& out, const Coordinator& c,
+void printPlanTable(std::ostream& out, const session::FleetSession& session,
                     const std::vector<timing::Itinerary>& plans,
                     const std::map<common::RobotId, std::string>& strategy) {
+  const Coordinator& c = session.coordinator();
   const auto& map = c.map();
   Table table({"robot", "priority", "start", "target", "route (turning points)", "time_s",
                "distance_m", "waiting_s", "strategy"});
@@ -138,7 +116,7 @@ void printPlanTable(std::ostream& out, const Coordinator& c,
     auto found = strategy.find(it.robot);
     const bool earlier_piece = k + 1 < plans.size() && plans[k + 1].robot == it.robot;
     const bool parked = it.visits.back().t_out == common::kInfiniteTime && it.goal() == request.goal;
-    table.add({robotName(c, it.robot), "P" + std::to_string(request.priority),
+    table.add({session::robotName(session, it.robot), "P" + std::to_string(request.priority),
                std::to_string(map.station(request.start).id),
                std::to_string(map.station(request.goal).id),
                routeText(map, c.kinematics(), it.route()),
@@ -157,9 +135,10 @@ void printConflicts(std::ostream& out, const track::TrackMap& map,
   }
 }
 
-void printDecision(std::ostream& out, const Coordinator& c, const Decision& d) {
+void printDecision(std::ostream& out, const session::FleetSession& session, const Decision& d) {
+  const Coordinator& c = session.coordinator();
   const auto& map = c.map();
-  out << "  " << robotName(c, d.robot) << " (P" << c.request(d.robot).priority << "): " << d.why << '\n';
+  out << "  " << session::robotName(session, d.robot) << " (P" << c.request(d.robot).priority << "): " << d.why << '\n';
   const auto cmp = coordination::compareStrategies(d);
   Table table({"adjusting policy", "path (turning points)", "travel_time_s", "distance_m", "waiting_s"});
   table.add({"initial planning", routeText(map, c.kinematics(), d.initial.route),
@@ -194,50 +173,6 @@ void printDecision(std::ostream& out, const Coordinator& c, const Decision& d) {
   out << '\n';
 }
 
-io::TrackSvgOptions routeOverlays(const Coordinator& c, const std::vector<timing::Itinerary>& pieces,
-                                  const std::string& title,
-                                  const std::vector<timing::Closure>& closures) {
-  const auto plans = joinPieces(pieces);
-  io::TrackSvgOptions options;
-  options.title = title;
-  std::map<common::RobotId, std::size_t> colour_of;
-  for (const auto id : c.robots()) colour_of.emplace(id, colour_of.size());
-  for (const auto& it : plans) {
-    if (it.empty()) continue;
-    io::RouteOverlay overlay;
-    overlay.stations = it.route();
-    overlay.label = robotName(c, it.robot) + " (P" + std::to_string(c.request(it.robot).priority) + ")";
-    overlay.colour = io::seriesColour(colour_of.count(it.robot) ? colour_of.at(it.robot) : 0);
-    options.routes.push_back(overlay);
-  }
-  for (const auto& closure : closures) {
-    auto& list = closure.resource == timing::Closure::Resource::Station ? options.closed_stations
-                                                                          : options.closed_segments;
-    if (std::find(list.begin(), list.end(), closure.index) == list.end()) list.push_back(closure.index);
-  }
-  return options;
-}
-
-io::SpaceTimeOptions spaceTimeOptions(const Coordinator& c, const std::vector<timing::Itinerary>& plans,
-                                      const std::string& title) {
-  io::SpaceTimeOptions options;
-  options.title = title;
-  std::map<common::RobotId, std::size_t> colour_of;
-  for (const auto id : c.robots()) colour_of.emplace(id, colour_of.size());
-  for (const auto& it : plans) {
-    options.labels.push_back(robotName(c, it.robot) + " (P" + std::to_string(c.request(it.robot).priority) + ")");
-    options.colours.push_back(io::seriesColour(colour_of.count(it.robot) ? colour_of.at(it.robot) : 0));
-  }
-  return options;
-}
-
-void save(const std::string& path, const std::string& text, std::vector<std::string>& written) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write " + path);
-  out << text;
-  written.push_back(path);
-}
-
 std::string scenarioPath(const std::string& config, const std::string& name) {
   if (fs::exists(name) && fs::is_regular_file(name)) return name;
   const fs::path dir = fs::path(config).parent_path() / "scenarios";
@@ -251,63 +186,41 @@ std::string scenarioPath(const std::string& config, const std::string& name) {
 void runPlan(const PlanArgs& args) {
   const track::WorkshopConfig config = track::loadWorkshopConfig(args.config);
   const Scenario scenario = coordination::loadScenario(scenarioPath(args.config, args.scenario));
-  const auto requests = coordination::scenarioRequests(scenario, config.track);
-  const auto& map = config.track;
-  const auto& kin = config.kinematics;
+  session::SessionOptions options;
+  options.bound_replanning_by_delay_waiting = false;  // Table 7 shows both figures
+  options = session::sessionOptions(config, options);
+  if (args.horizon_s) options.horizon_s = *args.horizon_s;  // the command line overrides the file
+  session::FleetSession session(config, options);
+  const auto& map = session.map();
   const std::string out_dir = args.out.empty() ? "out/plan/" + scenario.name : args.out;
-  fs::create_directories(out_dir);
 
   std::ostream& out = std::cout;
   out << "scenario " << scenario.name << " (" << scenario.source_file << ") on " << config.name
-      << ": " << map.stationCount() << " stations, " << requests.size() << " robots, "
+      << ": " << map.stationCount() << " stations, " << scenario.robots.size() << " robots, "
       << scenario.events.size() << " events\n";
   if (!scenario.description.empty()) out << "  " << scenario.description << '\n';
 
-  coordination::CoordinatorOptions coordinator_options;
-  coordinator_options.bound_replanning_by_delay_waiting = false;  // Table 7 shows both figures
-  Coordinator coordinator(map, kin, coordinator_options);
-  const auto report = coordinator.coordinate(requests);
+  const session::ScenarioRun run = session::runScenario(session, scenario);
+  if (const session::PlayedEvent* refused = run.refused()) {
+    throw common::ConfigError(scenario.source_file, "events[" + std::to_string(refused->index) + "]",
+                              refused->event.line, 0,
+                              std::string(coordination::toString(refused->event.type)) + " event " +
+                                  session::toString(refused->result.status) + ": " + refused->result.message);
+  }
+  const auto& coordinator = session.coordinator();
+  const auto& report = run.report;
   std::map<common::RobotId, std::string> classic_label;
   for (const auto& it : report.before) classic_label[it.robot] = "classic";
 
-  // Events.
-  struct Played {
-    coordination::ScenarioEvent event;
-    EventResult result;
-    std::vector<timing::Itinerary> hit;  // the plans right after the event, before re-coordination
-    std::vector<timing::Closure> closures;
-  };
-  const std::vector<timing::Itinerary> coordinated = coordinator.itineraries();
-  std::vector<Played> played;
-  for (const auto& event : scenario.events) {
-    Played p;
-    p.event = event;
-    const auto before = coordinator.itineraries();
-    p.result = coordination::applyScenarioEvent(coordinator, scenario, event);
-    // The picture of the moment: everyone as before, the event's robot as it now is.
-    for (const auto& it : before) {
-      const bool own = it.robot == event.robot;
-      if (own && event.type == coordination::ScenarioEvent::Type::Remove) continue;
-      p.hit.push_back(own ? coordinator.itinerary(it.robot) : it);
-    }
-    if (event.type == coordination::ScenarioEvent::Type::Request &&
-        std::none_of(before.begin(), before.end(), [&](const auto& it) { return it.robot == event.robot; })) {
-      p.hit.push_back(coordinator.itinerary(event.robot));
-    }
-    p.closures = coordinator.closures();
-    played.push_back(std::move(p));
+  out << "conflicts: before " << report.conflicts_before.size() << ", after " << run.conflicts_after.size() << '\n';
+  out << "validator on the final plan: " << run.validation.summary() << '\n';
+  if (run.rolls > 0) {
+    out << "rolling horizon: " << fixed(options.horizon_s) << " s, rolled " << run.rolls << " times every "
+        << fixed(options.rollPeriod()) << " s\n";
   }
 
-  const auto final_plans = coordinator.itineraries();
-  const coordination::ConflictDetector detector(map, kin);
-  const auto conflicts_after = detector.detect(final_plans, coordinator.closures());
-  const auto validation = validation::validate(map, kin, final_plans, coordinator.closures());
-
-  out << "conflicts: before " << report.conflicts_before.size() << ", after " << conflicts_after.size() << '\n';
-  out << "validator on the final plan: " << validation.summary() << '\n';
-
   out << "\nbefore coordination (each robot on its classic Dijkstra route, no regard to the others):\n";
-  printPlanTable(out, coordinator, report.before, classic_label);
+  printPlanTable(out, session, report.before, classic_label);
   if (!report.conflicts_before.empty()) {
     const auto counts = timing::countByKind(report.conflicts_before);
     out << "  " << report.conflicts_before.size() << " conflicts (";
@@ -325,21 +238,21 @@ void runPlan(const PlanArgs& args) {
   std::map<common::RobotId, std::string> coordinated_label;
   for (const auto& [id, s] : report.strategy) coordinated_label[id] = coordination::toString(s);
   out << "\nafter coordination (priorities: the higher robot keeps its route; the lower one waits or replans):\n";
-  printPlanTable(out, coordinator, coordinated, coordinated_label);
+  printPlanTable(out, session, run.coordinated, coordinated_label);
   out << "  conflicts: " << report.conflicts_after.size() << '\n';
 
   if (!report.decisions.empty()) {
     out << "\nstrategy comparison (the paper's Table 7), one per decision:\n";
-    for (const auto& d : report.decisions) printDecision(out, coordinator, d);
+    for (const auto& d : report.decisions) printDecision(out, session, d);
   }
 
-  for (std::size_t e = 0; e < played.size(); ++e) {
-    const auto& p = played[e];
-    out << "\nevent " << e + 1 << ": " << p.result.event << ": conflicts before "
-        << p.result.conflicts_before.size() << ", after " << p.result.conflicts_after.size() << '\n';
-    printConflicts(out, map, p.result.conflicts_before, args.list_conflicts);
-    for (const auto& change : p.result.changes) {
-      out << "  " << robotName(coordinator, change.robot) << ": " << coordination::toString(change.what);
+  for (std::size_t e = 0; e < run.played.size(); ++e) {
+    const EventResult& result = run.played[e].result.event;
+    out << "\nevent " << e + 1 << ": " << result.event << ": conflicts before "
+        << result.conflicts_before.size() << ", after " << result.conflicts_after.size() << '\n';
+    printConflicts(out, map, result.conflicts_before, args.list_conflicts);
+    for (const auto& change : result.changes) {
+      out << "  " << session::robotName(session, change.robot) << ": " << coordination::toString(change.what);
       if (change.decision) out << " (" << coordination::toString(change.strategy) << ")";
       out << " - " << change.why;
       if (std::isfinite(change.arrival_before) || std::isfinite(change.arrival_after)) {
@@ -347,13 +260,13 @@ void runPlan(const PlanArgs& args) {
       }
       out << '\n';
     }
-    for (const auto& change : p.result.changes) {
-      if (change.decision) printDecision(out, coordinator, *change.decision);
+    for (const auto& change : result.changes) {
+      if (change.decision) printDecision(out, session, *change.decision);
     }
-    out << "  unchanged: " << coordinator.robots().size() - p.result.changes.size()
+    out << "  unchanged: " << coordinator.robots().size() - result.changes.size()
         << " robots keep their itineraries\n";
   }
-  if (!played.empty()) {
+  if (!run.played.empty()) {
     std::map<common::RobotId, std::string> final_label;
     for (const auto id : coordinator.robots()) {
       final_label[id] = std::string(coordination::toString(coordinator.strategy(id))) +
@@ -362,83 +275,14 @@ void runPlan(const PlanArgs& args) {
                              : std::string(", ") + coordination::toString(coordinator.status(id)));
     }
     out << "\nfinal plan after the events:\n";
-    printPlanTable(out, coordinator, final_plans, final_label);
+    printPlanTable(out, session, run.final_plans, final_label);
   }
 
-  // Files.
-  std::vector<std::string> written;
-  io::PlanDocument document;
-  document.config = args.config;
-  document.kinematics = kin;
-  document.closures = coordinator.closures();
-  for (const auto id : coordinator.robots()) {
-    io::PlannedRobot robot;
-    robot.itinerary = coordinator.itinerary(id);
-    robot.status = io::planStatus(coordinator.status(id)).status;
-    robot.goal = coordinator.request(id).goal;
-    document.robots.push_back(robot);
-  }
-  {
-    std::ostringstream json;
-    io::writePlanJson(json, document, map);
-    save((fs::path(out_dir) / "plan.json").string(), json.str(), written);
-  }
-  const std::string what = scenario.name + ": ";
-  // Every piece of track that was closed during the scenario (faults).
-  std::vector<timing::Closure> closed = coordinator.closures();
-  for (const auto& p : played) closed.insert(closed.end(), p.closures.begin(), p.closures.end());
-  save((fs::path(out_dir) / "routes_before.svg").string(),
-       io::renderTrackSvg(map, routeOverlays(coordinator, report.before,
-                                             what + "classic Dijkstra routes (before)", {})),
-       written);
-  save((fs::path(out_dir) / "routes_after.svg").string(),
-       io::renderTrackSvg(map, routeOverlays(coordinator, final_plans,
-                                             what + "coordinated routes (after)" +
-                                                 (closed.empty() ? "" : "; black: track closed by a fault"),
-                                             closed)),
-       written);
-  const auto before_conflicts = detector.detect(report.before);
-  save((fs::path(out_dir) / "spacetime_before.svg").string(),
-       io::renderSpaceTimeSvg(map, kin, report.before, before_conflicts,
-                              spaceTimeOptions(coordinator, report.before,
-                                               what + "space-time, before coordination (" +
-                                                   std::to_string(before_conflicts.size()) + " conflicts)")),
-       written);
-  // Markers for the events on the final picture.
-  const auto final_joined = joinPieces(final_plans);
-  const auto joined_conflicts = detector.detect(final_joined, coordinator.closures());
-  io::SpaceTimeOptions after_options = spaceTimeOptions(
-      coordinator, final_joined,
-      what + "space-time, after coordination (" + std::to_string(conflicts_after.size()) + " conflicts)");
-  for (const auto& p : played) {
-    for (std::size_t k = 0; k < final_joined.size(); ++k) {
-      if (final_joined[k].robot != p.event.robot || !p.event.at) continue;
-      after_options.markers.push_back({k, *p.event.at, coordination::toString(p.event.type)});
-    }
-  }
-  save((fs::path(out_dir) / "spacetime_after.svg").string(),
-       io::renderSpaceTimeSvg(map, kin, final_joined, conflicts_after.empty() ? conflicts_after : joined_conflicts,
-                              after_options),
-       written);
-  for (std::size_t e = 0; e < played.size(); ++e) {
-    const auto& p = played[e];
-    const auto hit_conflicts = detector.detect(p.hit, p.closures);
-    io::SpaceTimeOptions options = spaceTimeOptions(
-        coordinator, p.hit,
-        what + "event " + std::to_string(e + 1) + " (" + coordination::toString(p.event.type) +
-            "), before re-coordination (" + std::to_string(hit_conflicts.size()) + " conflicts)");
-    for (std::size_t k = 0; k < p.hit.size(); ++k) {
-      if (p.hit[k].robot == p.event.robot && p.event.at) {
-        options.markers.push_back({k, *p.event.at, coordination::toString(p.event.type)});
-      }
-    }
-    save((fs::path(out_dir) / ("spacetime_event" + std::to_string(e + 1) + ".svg")).string(),
-         io::renderSpaceTimeSvg(map, kin, p.hit, hit_conflicts, options), written);
-  }
+  const auto written = session::writeScenarioFiles(session, scenario, run, out_dir);
   out << "\nwrote";
   for (const auto& path : written) out << ' ' << path;
   out << '\n';
-  if (!conflicts_after.empty() || !validation.ok()) exitCode() = 1;
+  if (!run.ok()) exitCode() = 1;
 }
 
 }  // namespace
@@ -453,6 +297,10 @@ void registerPlanCommand(CLI::App& app) {
       ->required();
   plan->add_option("--out", args->out, "output directory (default out/plan/NAME)");
   plan->add_flag("--list-conflicts", args->list_conflicts, "print every conflict, not the first 12");
+  plan->add_option("--horizon", args->horizon_s,
+                   "rolling-horizon window in seconds (overrides the workshop's session.horizon_s; "
+                   "default: whole plans)")
+      ->check(CLI::PositiveNumber);
   plan->callback([args] { runPlan(*args); });
 }
 
