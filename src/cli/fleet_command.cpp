@@ -1,7 +1,7 @@
-// `rail_planner fleet --config FILE --requests FILE --out plan.json`:
+// `rail_planner fleet --config FILE --requests FILE --out plan.json [--horizon S]`:
 // prioritized time-window planning of a set of requests (format:
-// docs/fleet_requests.md) on a workshop, written as plan.json (schema
-// in the README). Prints one line per robot and a summary; exit code 0 when
+// docs/fleet_requests.md) on a workshop; a fleet session adopts the plan and
+// writes it as plan.json (docs/plan_schema.md). Prints one line per robot and a summary; exit code 0 when
 // every robot has a route, 3 when some have none (1 on errors, 2 for files
 // that cannot be used).
 #include <cmath>
@@ -9,12 +9,14 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "cli/commands.hpp"
-#include "rail_planner/io/plan_json.hpp"
 #include "rail_planner/planning/fleet_planner.hpp"
 #include "rail_planner/planning/request_loader.hpp"
+#include "rail_planner/session/fleet_session.hpp"
+#include "rail_planner/session/session_options.hpp"
 #include "rail_planner/track/workshop_loader.hpp"
 
 namespace rail_planner::cli {
@@ -28,6 +30,7 @@ struct FleetArguments {
   std::size_t restarts = 0;
   bool lazy_starts = false;
   bool quiet = false;
+  std::optional<double> horizon_s;
 };
 
 void runFleet(const FleetArguments& args) {
@@ -43,18 +46,17 @@ void runFleet(const FleetArguments& args) {
       args.lazy_starts ? planning::UnplannedStarts::Lazy : planning::UnplannedStarts::Held;
   const planning::FleetPlan plan = planner.plan(requests, options);
 
-  io::PlanDocument document;
-  document.config = args.config;
-  document.kinematics = config.kinematics;
-  for (const planning::RobotPlan& robot : plan.robots) {
-    const io::PlanOutcome outcome = io::planStatus(robot.status);
-    document.robots.push_back(io::PlannedRobot{robot.itinerary, outcome.status, outcome.reason,
-                                               common::kNoStation});
-  }
+  // The session adopts the plan as it is (so it could take events next) and
+  // writes it.
+  session::SessionOptions session_options = session::sessionOptions(config);
+  if (args.horizon_s) session_options.horizon_s = *args.horizon_s;  // the command line overrides the file
+  session::FleetSession session(config, session_options);
+  const session::SessionResult seeded = session.seed(plan, requests);
+  if (!seeded) throw std::runtime_error("the fleet session refused the plan: " + seeded.message);
   if (!args.out.empty()) {
     std::ofstream out(args.out);
     if (!out) throw std::runtime_error("cannot write " + args.out);
-    io::writePlanJson(out, document, config.track);
+    session.writePlan(out);
     if (!out) throw std::runtime_error("failed writing " + args.out);
   }
   if (!args.quiet) {
@@ -80,6 +82,11 @@ void runFleet(const FleetArguments& args) {
     }
   }
   std::cout << plan.summary() << '\n';
+  if (args.horizon_s || std::isfinite(session_options.horizon_s)) {
+    std::cout << "session: planning window " << session_options.horizon_s << " s (to "
+              << session.horizonEnd() << " s), rolled every " << session_options.rollPeriod()
+              << " s for the events that follow\n";
+  }
   exitCode() = plan.complete() ? 0 : 3;
 }
 
@@ -109,6 +116,10 @@ void registerFleetCommands(CLI::App& app) {
                     "robots not yet planned do not block their starts (classic prioritized "
                     "planning, repaired when one fails)");
   command->add_flag("--quiet", args->quiet, "print the summary only");
+  command->add_option("--horizon", args->horizon_s,
+                      "the fleet session's rolling-horizon window in seconds for events after the plan "
+                      "(overrides the workshop's session.horizon_s; the plan itself is whole)")
+      ->check(CLI::PositiveNumber);
   command->callback([args]() { runFleet(*args); });
 }
 

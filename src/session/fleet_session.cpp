@@ -400,6 +400,22 @@ SessionResult FleetSession::seed(const io::PlanDocument& plan, std::optional<Tim
   return result;
 }
 
+SessionResult FleetSession::seed(const planning::FleetPlan& plan, const std::vector<planning::Request>& requests,
+                                std::optional<Time> now) {
+  std::map<RobotId, StationIndex> goal;
+  for (const auto& q : requests) goal[q.robot] = q.goal;
+  io::PlanDocument document;
+  document.config = impl_->config_label;
+  document.kinematics = impl_->config.kinematics;
+  for (const planning::RobotPlan& robot : plan.robots) {
+    const io::PlanOutcome outcome = io::planStatus(robot.status);
+    const auto found = goal.find(robot.robot);
+    document.robots.push_back(io::PlannedRobot{robot.itinerary, outcome.status, outcome.reason,
+                                               found == goal.end() ? common::kNoStation : found->second});
+  }
+  return seed(document, now);
+}
+
 io::PlanDocument FleetSession::planDocument() const {
   const Impl& s = *impl_;
   io::PlanDocument document;

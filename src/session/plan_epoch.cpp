@@ -27,7 +27,11 @@ std::int64_t roundedNanoseconds(double ns, const char* method) {
 }  // namespace
 
 PlanEpoch PlanEpoch::atUnixSeconds(double seconds) {
-  return PlanEpoch(roundedNanoseconds(seconds * kNanosecondsPerSecond, "atUnixSeconds"));
+  // Whole seconds and the fraction apart: seconds · 10^9 as one double would
+  // lose the nanoseconds of a present-day time (about 2^60 ns).
+  const double whole = std::floor(seconds);
+  const std::int64_t whole_ns = roundedNanoseconds(whole * kNanosecondsPerSecond, "atUnixSeconds");
+  return PlanEpoch(whole_ns + std::llround((seconds - whole) * kNanosecondsPerSecond));
 }
 
 PlanEpoch PlanEpoch::now() {

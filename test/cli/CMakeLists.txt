@@ -20,4 +20,98 @@ if(TARGET rail_planner_cli)
     "-DEXPECT_STDERR=--to: no station with id 2")
   rail_planner_cli_test(render "render|--config|${demo}|--out|${CMAKE_CURRENT_BINARY_DIR}/map.svg" 0
     "-DEXPECT_STDOUT=wrote .*map.svg")
+
+  # Tests whose output names "SKIPPED:" (run_cli.cmake, REQUIRE absent) are skipped.
+  function(rail_planner_cli_skippable name)
+    set_tests_properties(cli.${name} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
+  endfunction()
+  set(out ${CMAKE_CURRENT_BINARY_DIR})
+  set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+  # fleet: plan, write plan.json through the session, validate it independently.
+  set(requests ${PROJECT_SOURCE_DIR}/config/requests/demo_requests.yaml)
+  rail_planner_cli_test(fleet_demo "fleet|--config|${demo}|--requests|${requests}|--out|${out}/fleet_plan.json" 0
+    "-DEXPECT_STDOUT=robot 1 \\(P1\\): 339 -> 1065, arrives .*robot 6 \\(P6\\): 915 -> 613.*6/6 planned, sum of arrivals"
+    "-DOUT_FILE=${out}/fleet_plan.json"
+    "-DEXPECT_FILE=\"config\": \"[^\"]*workshop_demo.yaml\".*\"id\": 6,.*\"status\": \"success\"")
+  set_tests_properties(cli.fleet_demo PROPERTIES FIXTURES_SETUP fleet_plan)
+  rail_planner_cli_test(fleet_plan_validates "validate|--config|${demo}|${out}/fleet_plan.json" 0
+    "-DEXPECT_STDOUT=fleet_plan.json: conflict-free: 6 robots")
+  set_tests_properties(cli.fleet_plan_validates PROPERTIES FIXTURES_REQUIRED fleet_plan)
+  rail_planner_cli_test(fleet_horizon "fleet|--config|${demo}|--requests|${requests}|--quiet|--horizon|40" 0
+    "-DEXPECT_STDOUT=^6/6 planned.*\nsession: planning window 40 s \\(to 40 s\\), rolled every 20 s")
+  rail_planner_cli_test(fleet_bad_horizon "fleet|--config|${demo}|--requests|${requests}|--horizon|-5" 105
+    "-DEXPECT_STDERR=--horizon")
+  # A robot whose goal is held for good: held, with the planner's reason and its goal; exit 3.
+  rail_planner_cli_test(fleet_held "fleet|--config|${demo}|--requests|${data}/blocked_requests.yaml|--out|${out}/fleet_held.json" 3
+    "-DEXPECT_STDOUT=robot 1 \\(P1\\): goal_blocked at 339 .*1/2 planned"
+    "-DOUT_FILE=${out}/fleet_held.json"
+    "-DEXPECT_FILE=\"id\": 1,[^}]*\"status\": \"held\",[^}]*\"reason\": \"goal_blocked\",[^}]*\"goal\": 819,")
+  rail_planner_cli_test(fleet_bad_requests "fleet|--config|${demo}|--requests|${data}/bad_requests.yaml|--out|${out}/fleet_bad.json" 2
+    "-DEXPECT_STDERR=bad_requests.yaml:2:[0-9]+: requests\\[0\\].goal: no station 99999.*bad_requests.yaml:3:[0-9]+: requests\\[1\\].robot: duplicate robot 1")
+  rail_planner_cli_test(fleet_bad_config "fleet|--config|${data}/broken.yaml|--requests|${requests}" 2
+    "-DEXPECT_STDERR=broken.yaml:2:[0-9]+: kinematics.v_s: ")
+
+  # plan on a rolling horizon: rolled, still conflict-free.
+  rail_planner_cli_test(plan_horizon "plan|--config|${demo}|--scenario|fault|--horizon|30|--out|${out}/plan_fault_horizon" 0
+    "-DEXPECT_STDOUT=conflicts: before 3, after 0\nvalidator on the final plan: conflict-free.*\nrolling horizon: 30.0 s, rolled [1-9][0-9]* times every 15.0 s"
+    "-DOUT_FILE=${out}/plan_fault_horizon/plan.json")
+
+  # mapf on the shared Moving AI data.
+  set(mapf ${RAIL_PLANNER_SHARED_DATA_DIR}/mapf)
+  rail_planner_cli_test(mapf_rail_ring
+    "mapf|--map|${mapf}/synthetic/rail_ring.map|--scen|${mapf}/synthetic/rail_ring-k10.scen|--agents|10|--out|${out}/mapf_ring.json" 0
+    "-DREQUIRE=${mapf}/synthetic/rail_ring.map|${mapf}/synthetic/rail_ring-k10.scen"
+    "-DEXPECT_STDOUT=^solved: yes, agents: 10 \\(0 failed\\), soc: [0-9]+, makespan: [0-9]+, soc/sum_shortest: 1\\.[0-9]+"
+    "-DOUT_FILE=${out}/mapf_ring.json"
+    "-DEXPECT_FILE=\"solved\": true.*\"time_convention\".*\"status\":\"success\",\"path\":\\[\\[")
+  rail_planner_cli_skippable(mapf_rail_ring)
+  rail_planner_cli_test(mapf_random_grid
+    "mapf|--map|${mapf}/dev/random-32-32-10.map|--scen|${mapf}/dev/random-32-32-10-random-1.scen|--agents|50|--time-limit|20" 0
+    "-DREQUIRE=${mapf}/dev/random-32-32-10.map|${mapf}/dev/random-32-32-10-random-1.scen"
+    "-DEXPECT_STDOUT=^solved: yes, agents: 50 \\(0 failed\\)")
+  rail_planner_cli_skippable(mapf_random_grid)
+  # Two agents swapping on two cells: no solution; both held at their starts, exit 3.
+  rail_planner_cli_test(mapf_unsolvable
+    "mapf|--map|${mapf}/toy/2x1.map|--scen|${mapf}/toy/2x1.scen|--agents|2|--time-limit|2|--out|${out}/mapf_2x1.json" 3
+    "-DREQUIRE=${mapf}/toy/2x1.map|${mapf}/toy/2x1.scen"
+    "-DEXPECT_STDOUT=^solved: no, agents: 2 \\(2 failed\\)"
+    "-DOUT_FILE=${out}/mapf_2x1.json"
+    "-DEXPECT_FILE=\"solved\": false.*\"status\":\"held\",\"reason\":\"goal_blocked\"")
+  rail_planner_cli_skippable(mapf_unsolvable)
+  rail_planner_cli_test(mapf_more_agents_than_the_scenario
+    "mapf|--map|${mapf}/toy/2x1.map|--scen|${mapf}/toy/2x1.scen|--agents|5|--time-limit|2|--restarts|0" 3
+    "-DREQUIRE=${mapf}/toy/2x1.map|${mapf}/toy/2x1.scen"
+    "-DEXPECT_STDERR=warning: .*2x1.scen has only 2 agents")
+  rail_planner_cli_skippable(mapf_more_agents_than_the_scenario)
+  rail_planner_cli_test(mapf_broken_map
+    "mapf|--map|${data}/broken.map|--scen|${mapf}/toy/2x1.scen|--agents|1" 2
+    "-DREQUIRE=${mapf}/toy/2x1.scen"
+    "-DEXPECT_STDERR=broken.map:6:1: map: grid row 1 has 2 cells, the header says width 3.*broken.map:6:2: map: unknown map character 'Q'")
+  rail_planner_cli_skippable(mapf_broken_map)
+
+  # locate on the shared UTIL slice (real UWB TDOA measurements with ground truth).
+  set(uwb ${RAIL_PLANNER_SHARED_DATA_DIR}/uwb)
+  set(anchors ${uwb}/util_anchors_const1.csv)
+  set(tdoa ${uwb}/util_const1-trial1-tdoa2_t30-60_tdoa.csv)
+  rail_planner_cli_test(locate_util "locate|--anchors|${anchors}|--measurements|${tdoa}|--out|${out}/fixes.csv" 0
+    "-DREQUIRE=${anchors}|${tdoa}"
+    "-DEXPECT_STDOUT=^14334 measurements, 1443 cycles \\(window 0.02 s\\), 1443 fixes \\(robust\\).*RMSE against ground truth \\(1443 fixes\\): xy 0\\.0[0-9]+ m"
+    "-DOUT_FILE=${out}/fixes.csv"
+    "-DEXPECT_FILE=^t,x,y,z,status,branch,iterations,residual,measurements,rejected,consistent,sigma_x,sigma_y,sigma_z,gt_x,gt_y,gt_z,error_xy,error_3d\n30\\.0[0-9]*,[-0-9.e]+,[-0-9.e]+,[-0-9.e]+,success,")
+  rail_planner_cli_skippable(locate_util)
+  rail_planner_cli_test(locate_known_height
+    "locate|--anchors|${anchors}|--measurements|${tdoa}|--known-z|1.59|--method|taylor|--out|${out}/fixes_z.csv" 0
+    "-DREQUIRE=${anchors}|${tdoa}"
+    "-DEXPECT_STDOUT=1443 fixes \\(taylor, known z\\).*RMSE against ground truth \\(1443 fixes\\): xy 0\\.0[0-9]+ m"
+    "-DOUT_FILE=${out}/fixes_z.csv")
+  rail_planner_cli_skippable(locate_known_height)
+  rail_planner_cli_test(locate_bad_anchors
+    "locate|--anchors|${data}/short_row_anchors.csv|--measurements|${tdoa}|--out|${out}/fixes_bad.csv" 2
+    "-DREQUIRE=${tdoa}"
+    "-DEXPECT_STDERR=short_row_anchors.csv:2: z: row has too few columns")
+  rail_planner_cli_skippable(locate_bad_anchors)
+  rail_planner_cli_test(locate_missing_file
+    "locate|--anchors|${data}/no_such_anchors.csv|--measurements|${data}/no_such.csv|--out|${out}/x.csv" 105
+    "-DEXPECT_STDERR=--anchors: File does not exist")
 endif()

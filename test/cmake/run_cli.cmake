@@ -1,6 +1,22 @@
 # ctest helper: runs the rail_planner CLI and checks its exit code and output.
 #   -DCLI=<exe> -DARGS=<args separated by |> -DEXPECT_EXIT=<n>
 #   [-DEXPECT_STDOUT=<regex>] [-DEXPECT_STDERR=<regex>]
+#   [-DREQUIRE=<files separated by |>]  prints "SKIPPED: ..." and stops when one
+#       is absent (the test's SKIP_REGULAR_EXPRESSION marks it skipped)
+#   [-DOUT_FILE=<path>]  removed before the run; must exist after it, and match
+#       [-DEXPECT_FILE=<regex>] when given (OUT_FILE may be given without it)
+if(DEFINED REQUIRE)
+  string(REPLACE "|" ";" required "${REQUIRE}")
+  foreach(file ${required})
+    if(NOT EXISTS "${file}")
+      message("SKIPPED: ${file} is absent (clone with ../shared beside the project to run this)")
+      return()
+    endif()
+  endforeach()
+endif()
+if(DEFINED OUT_FILE)
+  file(REMOVE "${OUT_FILE}")
+endif()
 string(REPLACE "|" ";" args "${ARGS}")
 execute_process(COMMAND "${CLI}" ${args}
   RESULT_VARIABLE exit_code OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -13,4 +29,15 @@ if(DEFINED EXPECT_STDOUT AND NOT out MATCHES "${EXPECT_STDOUT}")
 endif()
 if(DEFINED EXPECT_STDERR AND NOT err MATCHES "${EXPECT_STDERR}")
   message(FATAL_ERROR "stderr does not match: ${EXPECT_STDERR}")
+endif()
+if(DEFINED OUT_FILE)
+  if(NOT EXISTS "${OUT_FILE}")
+    message(FATAL_ERROR "${OUT_FILE} was not written")
+  endif()
+  if(DEFINED EXPECT_FILE)
+    file(READ "${OUT_FILE}" content)
+    if(NOT content MATCHES "${EXPECT_FILE}")
+      message(FATAL_ERROR "${OUT_FILE} does not match: ${EXPECT_FILE}")
+    endif()
+  endif()
 endif()

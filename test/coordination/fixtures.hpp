@@ -136,6 +136,13 @@ inline std::vector<Request> randomRequests(std::mt19937& rng, const track::Track
   return requests;
 }
 
+/// randomRequests() released one after the other, `spacing` seconds apart.
+inline std::vector<Request> staggered(std::mt19937& rng, const track::TrackMap& map, int robots, double spacing) {
+  auto requests = randomRequests(rng, map, robots);
+  for (std::size_t i = 0; i < requests.size(); ++i) requests[i].release_time = spacing * static_cast<double>(i);
+  return requests;
+}
+
 /// Every robot's itinerary, by id.
 inline std::map<common::RobotId, timing::Itinerary> snapshot(const Coordinator& c) {
   std::map<common::RobotId, timing::Itinerary> out;

@@ -28,6 +28,7 @@ using test::expectValidInWindow;
 using test::randomGrid;
 using test::randomRequests;
 using test::snapshot;
+using test::staggered;
 
 /// Nothing driven before `t` changes: the visits a robot had left by then are
 /// the same (robots split in pieces by a stop on a segment are skipped).
@@ -45,12 +46,6 @@ void expectPastKept(const Coordinator& c, const std::map<RobotId, timing::Itiner
       ASSERT_EQ(now.visits[i].t_out, old.visits[i].t_out) << where << ": robot " << id << " visit " << i;
     }
   }
-}
-
-std::vector<Request> staggered(std::mt19937& rng, const track::TrackMap& map, int robots, double spacing) {
-  auto requests = randomRequests(rng, map, robots);
-  for (std::size_t i = 0; i < requests.size(); ++i) requests[i].release_time = spacing * static_cast<double>(i);
-  return requests;
 }
 
 TEST(CoordinatorHorizonTest, WithoutAHorizonAdvanceHorizonOnlyRecordsTheTime) {

@@ -13,6 +13,7 @@
 #include "rail_planner/coordination/coordinator.hpp"
 #include "rail_planner/io/plan_json.hpp"
 #include "rail_planner/localization/planned_route.hpp"
+#include "rail_planner/planning/fleet_planner.hpp"
 #include "rail_planner/planning/request.hpp"
 #include "rail_planner/session/execution_monitor.hpp"
 #include "rail_planner/session/plan_epoch.hpp"
@@ -103,6 +104,17 @@ class FleetSession {
    * @return Rejected (nothing changed) with the reason when it cannot be adopted
    */
   SessionResult seed(const io::PlanDocument& plan, std::optional<common::Time> now = std::nullopt);
+
+  /**
+   * Adopts a planning::FleetPlanner result (seed() of its plan.json: each
+   * robot's status and reason from io::planStatus(), its goal from its request).
+   * @param plan the planner's result
+   * @param requests the requests it planned (for the goals)
+   * @param now as seed()
+   * @return as seed()
+   */
+  SessionResult seed(const planning::FleetPlan& plan, const std::vector<planning::Request>& requests,
+                     std::optional<common::Time> now = std::nullopt);
 
   /// The fleet as a plan.json: robots by id, each with its current
   /// itinerary, status (io::planStatus()), reason (kept from seed() until
