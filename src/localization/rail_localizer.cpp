@@ -21,7 +21,15 @@ const char* toString(FixOutcome outcome) {
 }
 
 RailLocalizer::RailLocalizer(const track::TrackMap& map, PlannedRoute route, RailLocalizerOptions options)
-    : map_(&map), route_(std::move(route)), options_(options), snapper_(map) {
+    : RailLocalizer(std::make_shared<const TrackSnapper>(map), std::move(route), options) {}
+
+RailLocalizer::RailLocalizer(std::shared_ptr<const TrackSnapper> snapper, PlannedRoute route,
+                             RailLocalizerOptions options)
+    : map_(snapper ? &snapper->map() : nullptr),
+      route_(std::move(route)),
+      options_(options),
+      snapper_(std::move(snapper)) {
+  if (!snapper_) throw std::invalid_argument("[RailLocalizer::RailLocalizer] the snapper is null");
   if (!(options_.acceleration_noise > 0.0) || !(options_.gate_mahalanobis2 > 0.0) ||
       !(options_.lateral_gate_sigmas > 0.0) || !(options_.rail_tolerance_m >= 0.0) ||
       !(options_.snap_preference_m >= 0.0) || !(options_.preferred_window_m >= 0.0) ||
@@ -94,7 +102,7 @@ FixUpdate RailLocalizer::update(common::Time t, const common::Point2& fix_m, con
   // Before the first fix any planned segment is plausible.
   const double window = initialised_ ? options_.preferred_window_m + 3.0 * std::sqrt(covariance(0, 0))
                                      : std::numeric_limits<double>::infinity();
-  out.snap = snapper_.snap(fix_m, route_.segmentsNear(s_predicted, window), options_.snap_preference_m);
+  out.snap = snapper_->snap(fix_m, route_.segmentsNear(s_predicted, window), options_.snap_preference_m);
 
   const auto reject = [&](FixOutcome outcome) {
     ++rejected_;

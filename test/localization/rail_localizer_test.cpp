@@ -1,6 +1,7 @@
 // RailLocalizer on a small grid track: a simulated robot with noisy TDOA
 // fixes, injected outliers and a late departure from a station.
 #include <cmath>
+#include <memory>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -226,6 +227,29 @@ TEST(RailLocalizerTest, RestartsAfterRepeatedRejections) {
   EXPECT_NEAR(localizer.estimate(t)->arc_length_m, 15.0, 0.3);
   EXPECT_THROW(localizer.update(t - 5.0, {15.0, 0.0}, covariance), std::invalid_argument);
   EXPECT_THROW(localizer.update(t, {15.0, 0.0}, -covariance), std::invalid_argument);
+}
+
+TEST(RailLocalizerTest, LocalizersSharingASnapperAgreeWithOwnOnes) {
+  const track::TrackMap map = gridTrack(4, 3);
+  const auto shared = std::make_shared<const TrackSnapper>(map);
+  RailLocalizer own(map, plan(map));
+  RailLocalizer first(shared, plan(map));
+  RailLocalizer second(shared, plan(map));
+  const Eigen::Matrix2d covariance = Eigen::Matrix2d::Identity() * 0.0025;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  for (double t = 0.0; t < 20.0; t += 0.25) {
+    const common::Point2 fix = plan(map).pointAt(plan(map).expectedArcLength(t)) +
+                               common::Point2(noise(rng), noise(rng));
+    const FixUpdate a = own.update(t, fix, covariance);
+    const FixUpdate b = first.update(t, fix, covariance);
+    const FixUpdate c = second.update(t, fix, covariance);
+    ASSERT_EQ(a.outcome, b.outcome);
+    ASSERT_EQ(b.outcome, c.outcome);
+    EXPECT_EQ(a.estimate.arc_length_m, b.estimate.arc_length_m);
+    EXPECT_EQ(b.estimate.arc_length_m, c.estimate.arc_length_m);
+  }
+  EXPECT_THROW(RailLocalizer(std::shared_ptr<const TrackSnapper>(), plan(map)), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <memory>
 #include <optional>
 
 #include <Eigen/Core>
@@ -84,6 +85,12 @@ class RailLocalizer {
   /// @throw std::invalid_argument on non-positive noise, gates or counts
   RailLocalizer(const track::TrackMap& map, PlannedRoute route, RailLocalizerOptions options = {});
 
+  /// As above, with a snapper shared with other localizers on the same map
+  /// (one per fleet rather than one per robot: a snapper indexes the whole track).
+  /// @param snapper a snapper of the route's map (not null; kept alive by the localizer)
+  /// @throw std::invalid_argument as above, or on a null snapper
+  RailLocalizer(std::shared_ptr<const TrackSnapper> snapper, PlannedRoute route, RailLocalizerOptions options = {});
+
   /// Feeds one fix (x-y, e.g. the first two coordinates of a uwb::SolverResult).
   /// @param t its time (≥ the previous fix's)
   /// @param fix_m its position
@@ -109,7 +116,7 @@ class RailLocalizer {
   const track::TrackMap* map_;
   PlannedRoute route_;
   RailLocalizerOptions options_;
-  TrackSnapper snapper_;
+  std::shared_ptr<const TrackSnapper> snapper_;
   bool initialised_ = false;
   common::Time time_ = 0.0;
   Eigen::Vector2d state_ = Eigen::Vector2d::Zero();  ///< (arc length, speed)
