@@ -18,6 +18,7 @@
 
 #include "rail_planner/io/plan_status.hpp"
 #include "rail_planner/localization/rail_localizer.hpp"
+#include "rail_planner/localization/track_snapper.hpp"
 #include "rail_planner/timing/window_model.hpp"
 #include "rail_planner/validation/validator.hpp"
 #include "session/internal/watchdog.hpp"
@@ -156,14 +157,22 @@ struct FleetSession::Impl {
     Time last_fix = -kInfiniteTime;
   };
   std::map<RobotId, Tracker> trackers;
+  /// One snapper for all of them (it indexes the whole track), made at the first fix.
+  std::shared_ptr<const localization::TrackSnapper> snapper;
 
   // ------------------------------------------------------------ checks --
 
   const coordination::Coordinator& c() const { return coordinator; }
 
   bool known(RobotId id) const {
-    const auto ids = coordinator.robots();
-    return std::binary_search(ids.begin(), ids.end(), id);
+    // The coordinator's lookup, without copying its id list on every call
+    // (an unknown robot is the rare, bad-input path).
+    try {
+      coordinator.status(id);
+      return true;
+    } catch (const std::invalid_argument&) {
+      return false;
+    }
   }
 
   std::string stationText(StationIndex s) const {
@@ -587,17 +596,27 @@ SessionResult FleetSession::reportFix(RobotId robot, Time t, const common::Point
     return result;
   }
   const timing::Itinerary& it = s.coordinator.itinerary(robot);
+  if (it.visits.size() < 2) {  // a plan that does not move: nothing to localize along
+    SessionResult result;
+    result.check = s.notUnderway(robot);
+    return result;
+  }
   auto found = s.trackers.find(robot);
   if (found != s.trackers.end() && !sameVisits(found->second.visits, it.visits)) {
     s.trackers.erase(found);
     found = s.trackers.end();
   }
   if (found == s.trackers.end()) {
-    Impl::Tracker tracker{it.visits,
-                          localization::RailLocalizer(s.config.track, session::plannedRoute(s.config.track, s.model, it),
-                                                      s.options.localizer),
-                          -kInfiniteTime};
-    found = s.trackers.emplace(robot, std::move(tracker)).first;
+    if (!s.snapper) s.snapper = std::make_shared<const localization::TrackSnapper>(s.config.track);
+    try {
+      Impl::Tracker tracker{it.visits,
+                            localization::RailLocalizer(s.snapper, session::plannedRoute(s.config.track, s.model, it),
+                                                        s.options.localizer),
+                            -kInfiniteTime};
+      found = s.trackers.emplace(robot, std::move(tracker)).first;
+    } catch (const std::invalid_argument& error) {  // SessionOptions::localizer out of range
+      return rejected(error.what());
+    }
   }
   if (t < found->second.last_fix) return outOfOrder(t, found->second.last_fix);
   localization::FixUpdate update;

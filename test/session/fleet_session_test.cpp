@@ -337,6 +337,17 @@ TEST(FleetSessionTest, RobotsThatAreNotUnderwayAreNotMonitored) {
   expectUnchanged(session, before, "faulted robot reported");
 }
 
+TEST(FleetSessionTest, AFixForARobotThatDoesNotMoveIsNotMonitored) {
+  FleetSession session(workshop(coordination::test::gridMap(3, 1)));
+  ASSERT_TRUE(session.start({coordination::test::request(1, 1, 2, 2)}));  // parked where it stands
+  const auto before = state(session);
+  const auto r = session.reportFix(1, 5.0, session.map().station(2).position_m, Eigen::Matrix2d::Identity() * 0.01);
+  EXPECT_EQ(r.status, SessionStatus::Ok) << r.message;
+  ASSERT_TRUE(r.check);
+  EXPECT_EQ(r.check->progress, Progress::NotUnderway);
+  expectUnchanged(session, before, "one visit");
+}
+
 TEST(FleetSessionTest, FixesThroughTheRailLocalizerOnPlanThenStoppedBecomeALateEvent) {
   std::mt19937 rng(113);
   const auto map = randomGrid(rng, 9, 7, 0.15);

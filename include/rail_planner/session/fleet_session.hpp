@@ -164,8 +164,11 @@ class FleetSession {
    * route of its current plan; rebuilt, and so restarted, when the plan
    * changes) filters it, and an accepted fix goes to the execution monitor
    * as in reportPosition(). SessionResult::fix says what the localizer did.
+   * One track snapper serves all the robots' localizers. A robot whose plan
+   * does not move (one visit), or that is not underway, is not monitored.
    * @return Rejected for an unknown robot, a non-finite fix or a covariance
-   *         that is not symmetric positive definite; OutOfOrder for a fix
+   *         that is not symmetric positive definite, localizer options out
+   *         of range; OutOfOrder for a fix
    *         older than the robot's last one or than the last event
    */
   SessionResult reportFix(common::RobotId robot, common::Time t, const common::Point2& fix_m,
