@@ -59,6 +59,16 @@ RailPosition RailPosition::onSegment(common::SegmentIndex segment, double offset
   return p;
 }
 
+RailPosition RailPosition::onSegmentFrom(const track::TrackMap& map, common::SegmentIndex segment,
+                                         common::StationIndex from, double offset_past_from_m) {
+  const track::Segment& s = map.segment(segment);
+  if (from != s.a && from != s.b) {
+    throw std::invalid_argument("[RailPosition::onSegmentFrom] station index " + std::to_string(from) +
+                                " is not an end of segment " + std::to_string(segment));
+  }
+  return onSegment(segment, from == s.a ? offset_past_from_m : s.length_m - offset_past_from_m);
+}
+
 RailPosition RailPosition::fromEstimate(const localization::RailEstimate& estimate, const track::TrackMap& map) {
   return onSegment(estimate.segment, estimate.segment_fraction * map.segment(estimate.segment).length_m);
 }

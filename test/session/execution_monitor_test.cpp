@@ -140,6 +140,11 @@ TEST_F(ExecutionMonitorTest, PositionsFromARailLocalizerEstimate) {
   EXPECT_EQ(p.segment, estimate.segment);
   EXPECT_DOUBLE_EQ(p.offset_m, 2.5);
   EXPECT_EQ(p.station, common::kNoStation);
+  // As the messages give it: metres past one end.
+  const auto seg = *map.findSegment(1, 2);
+  EXPECT_DOUBLE_EQ(RailPosition::onSegmentFrom(map, seg, 2, 1.0).offset_m, 4.0);
+  EXPECT_DOUBLE_EQ(RailPosition::onSegmentFrom(map, seg, 1, 1.0).offset_m, 1.0);
+  EXPECT_THROW(RailPosition::onSegmentFrom(map, seg, 3, 1.0), std::invalid_argument);
   const auto check = monitor.checkArcLength(plan, 7.5, 7.5);
   EXPECT_EQ(check.progress, Progress::OnPlan);
   EXPECT_EQ(check.delay_s, 0.0);

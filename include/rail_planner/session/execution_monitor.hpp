@@ -27,6 +27,19 @@ struct RailPosition {
   /// @return a position on a segment, `offset_m` from its station a
   static RailPosition onSegment(common::SegmentIndex segment, double offset_m);
   /**
+   * A position on a segment given as metres past one of its stations, as the
+   * ROS and LCM messages carry it.
+   * @param map the track
+   * @param segment the segment
+   * @param from the station of the segment it is measured from
+   * @param offset_past_from_m metres past `from`
+   * @return the position (offset from the segment's station a)
+   * @throw std::out_of_range on a segment outside the map
+   * @throw std::invalid_argument when `from` is not an end of the segment
+   */
+  static RailPosition onSegmentFrom(const track::TrackMap& map, common::SegmentIndex segment,
+                                    common::StationIndex from, double offset_past_from_m);
+  /**
    * @param estimate a RailLocalizer estimate (segment and fraction a→b)
    * @param map the track it was made on
    * @return the position on that segment
