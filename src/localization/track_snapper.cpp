@@ -8,7 +8,7 @@
 namespace rail_planner::localization {
 
 namespace {
-constexpr long long kMaxRings = 64;  // beyond this a far-away point scans all segments
+constexpr long long kMaxRings = 64;  // a point this many cells outside the grid scans all segments
 }
 
 TrackSnapper::TrackSnapper(const track::TrackMap& map, double cell_m) : map_(&map) {
@@ -70,7 +70,11 @@ std::optional<TrackSnap> TrackSnapper::snap(const common::Point2& p,
   const auto cy = static_cast<long long>(std::floor((p.y() - origin_.y()) / cell_m_));
   const long long max_ring =
       std::max({std::abs(cx), std::abs(cx - (columns_ - 1)), std::abs(cy), std::abs(cy - (rows_ - 1))});
-  if (max_ring > kMaxRings) {
+  // How far (in cells) the point lies outside the grid: only from far away
+  // is scanning every segment cheaper than the rings (which stop as soon as
+  // the nearest segment is found, whatever the size of the map).
+  const long long outside = std::max({0LL, -cx, cx - (columns_ - 1), -cy, cy - (rows_ - 1)});
+  if (outside > kMaxRings) {
     for (common::SegmentIndex s = 0; s < map_->segmentCount(); ++s) consider(s);
   } else {
     // Rings of cells around p; after ring r every unseen segment is ≥ r cells away.

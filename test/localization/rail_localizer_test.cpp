@@ -112,6 +112,22 @@ TEST(TrackSnapperTest, GridSearchMatchesBruteForce) {
   }
 }
 
+TEST(TrackSnapperTest, GridSearchMatchesBruteForceOnAMapWiderThanTheRingLimit) {
+  // 150 x 2 stations 10 m apart with 10 m cells: far more cells than the
+  // 64 rings beyond which a point outside the grid scans every segment.
+  const track::TrackMap map = gridTrack(150, 2);
+  const TrackSnapper snapper(map, 10.0);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> x(-1000.0, 2500.0);
+  std::uniform_real_distribution<double> y(-800.0, 800.0);
+  for (int i = 0; i < 3000; ++i) {
+    const common::Point2 p(x(rng), i % 2 == 0 ? y(rng) : 0.1 * y(rng));
+    double nearest = INFINITY;
+    for (common::SegmentIndex s = 0; s < map.segmentCount(); ++s) nearest = std::min(nearest, snapper.project(p, s).distance_m);
+    ASSERT_NEAR(snapper.snap(p)->distance_m, nearest, 1e-12) << p.transpose();
+  }
+}
+
 /// The robot's true arc length: it leaves (20,0) at 28 s instead of 25 s.
 double trueArcLength(double t) {
   if (t <= 20.0) return std::max(t, 0.0);
