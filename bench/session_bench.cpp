@@ -2,14 +2,17 @@
 // 20,000-station fab network (../shared/data/fab/fab20k.map, the
 // track::Kinematics defaults) with fleets of 100 and 1,000 robots released
 // one a second between load ports (as coordination_bench), whole plans:
-//  * BM_ReportPosition: a robot reports where its plan has it (on plan, so
-//    nothing changes): the execution monitor's cost per report, the ROS
-//    node's or LCM bridge's per-message work;
-//  * BM_ReportFix: the same position as a UWB fix (5 cm noise) through the
-//    robot's rail localizer, then the monitor;
+//  * BM_ReportPosition: each robot reports where its plan has it ten times a
+//    second of plan time, round robin (on plan, so nothing changes): the
+//    execution monitor's cost per report, the ROS node's or LCM bridge's
+//    per-message work;
+//  * BM_ReportFix: the same positions as UWB fixes (5 cm noise) through the
+//    robots' rail localizers, then the monitor (late events the filter's lag
+//    makes are counted in `changed`);
 //  * BM_RejectedEvent: a late event for an unknown robot (the bad-input
 //    path: a status, nothing changes).
-// Counters: visits per itinerary (mean), and per report the median and p99 (us).
+// Counters: visits per itinerary (mean), per report the median and p99 (us),
+// reports that re-coordinated (changed) and that were not Ok (not_ok).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -89,33 +92,38 @@ void report(benchmark::State& state, Kind kind) {
     return;
   }
   auto& s = *f->session;
-  std::mt19937 random(7);
+  std::mt19937 random(7 + static_cast<int>(kind));
   std::normal_distribution<double> noise(0.0, 0.05);
   const Eigen::Matrix2d covariance = Eigen::Matrix2d::Identity() * 0.0025;
   std::vector<double> us;
   std::size_t k = 0;
   std::size_t changed = 0;
-  // Each robot is reported along its plan, a second a report, from its departure.
-  std::map<common::RobotId, double> clock;
+  std::size_t not_ok = 0;
+  // Round robin in plan time, as a live fleet reports: every robot ten times
+  // a second (a UWB tag's rate), the clock never going back (each benchmark
+  // run goes on from where the last one stopped).
+  static std::map<std::pair<std::size_t, int>, double> clocks;
+  double& t = clocks[{f->robots.size(), static_cast<int>(kind)}];
+  const double step = 0.1 / static_cast<double>(f->robots.size());
   for (auto _ : state) {
     const common::RobotId id = f->robots[k++ % f->robots.size()];
+    t += step;
     const auto route = *s.plannedRoute(id);
-    auto& t = clock.try_emplace(id, s.coordinator().itinerary(id).departure).first->second;
-    t = std::min(t + 1.0, route.endTime());
     const double arc = route.expectedArcLength(t);
     const auto& leg = route.legAt(arc);
-    const auto& segment = s.map().segment(leg.segment);
     const double along = std::clamp(arc - leg.s_begin_m, 0.0, leg.s_end_m - leg.s_begin_m);
-    const double offset = leg.from == segment.a ? along : segment.length_m - along;
     const common::Point2 p = route.pointAt(arc) + common::Point2(noise(random), noise(random));
     const auto t0 = Clock::now();
-    const auto r = kind == Kind::Position
-                       ? s.reportPosition(id, session::RailPosition::onSegment(leg.segment, offset), t)
-                       : s.reportFix(id, t, p, covariance);
+    const auto r =
+        kind == Kind::Position
+            ? s.reportPosition(id, session::RailPosition::onSegmentFrom(s.map(), leg.segment, leg.from, along), t)
+            : s.reportFix(id, t, p, covariance);
     us.push_back(1e6 * std::chrono::duration<double>(Clock::now() - t0).count());
     benchmark::DoNotOptimize(r);
     if (r.coordinated) ++changed;
+    if (r.status != session::SessionStatus::Ok) ++not_ok;
   }
+  state.counters["not_ok"] = static_cast<double>(not_ok);
   state.counters["visits_mean"] = f->mean_visits;
   state.counters["median_us"] = percentile(us, 0.5);
   state.counters["p99_us"] = percentile(us, 0.99);

@@ -133,7 +133,14 @@ ExecutionCheck ExecutionMonitor::classify(const timing::Itinerary& itinerary,
                                           Time t) const {
   ExecutionCheck check;
   check.arc_length_m = std::clamp(arc_length_m, 0.0, route.length_m());
-  check.delay_s = route.delay(t, check.arc_length_m);
+  // Half a station zone of slack in space: a robot that is in the zone the
+  // plan has it wait in is on plan, however long the wait (a few centimetres
+  // short of the station's point would otherwise read as late by the time
+  // it has waited so far).
+  const double slack = 0.5 * model_.kinematics().station_zone_m;
+  const Time earliest = route.plannedTimesAt(std::max(0.0, check.arc_length_m - slack)).first;
+  const Time latest = route.plannedTimesAt(std::min(route.length_m(), check.arc_length_m + slack)).second;
+  check.delay_s = t > latest ? t - latest : (t < earliest ? t - earliest : 0.0);
   if (check.delay_s > late_tolerance_s_) {
     check.progress = Progress::Late;
   } else if (check.delay_s < -ahead_tolerance_s_) {

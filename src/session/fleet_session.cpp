@@ -632,8 +632,18 @@ SessionResult FleetSession::reportFix(RobotId robot, Time t, const common::Point
     result.fix = update;
     return result;
   }
-  const ExecutionCheck check = s.monitor.checkArcLength(it, update.estimate.arc_length_m, t);
-  return s.monitored(robot, check, t, update);
+  // The filtered point on the rail, placed on the plan as a reported
+  // position is (nearest to where the plan has the robot now), not the
+  // filter's own arc length: on a route that turns back in a spur the two
+  // legs over one segment are the same rail, and the filter's prediction can
+  // pick the wrong one.
+  const auto check = s.monitor.check(it, RailPosition::fromEstimate(update.estimate, s.config.track), t);
+  if (!check) {  // (the estimate is always on a leg of the route)
+    SessionResult result;
+    result.fix = update;
+    return result;
+  }
+  return s.monitored(robot, *check, t, update);
 }
 
 void FleetSession::interrupt() {

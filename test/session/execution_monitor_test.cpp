@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "coordination/fixtures.hpp"
 
@@ -46,11 +48,14 @@ TEST_F(ExecutionMonitorTest, ThePlannedRouteFollowsTheWindows) {
 }
 
 TEST_F(ExecutionMonitorTest, DelaysWithinTheTolerancesAreOnPlan) {
-  for (const double t : {5.0, 6.0, 7.0, 3.5}) {
+  // At 1 (s = 5 m), anywhere in its zone (±1 m): the plan has the centre
+  // there from 4 to 6 s.
+  for (const auto& [t, delay] : std::vector<std::pair<double, double>>{{5.0, 0.0}, {6.0, 0.0}, {7.0, 1.0},
+                                                                         {8.0, 2.0}, {3.5, -0.5}, {2.0, -2.0}}) {
     const auto check = monitor.check(plan, RailPosition::atStation(1), t);
     ASSERT_TRUE(check);
     EXPECT_EQ(check->progress, Progress::OnPlan) << t;
-    EXPECT_DOUBLE_EQ(check->delay_s, t - 5.0);
+    EXPECT_DOUBLE_EQ(check->delay_s, delay) << t;
     EXPECT_EQ(check->station, 1u);
     EXPECT_EQ(check->visit, 1u);
   }
@@ -60,30 +65,31 @@ TEST_F(ExecutionMonitorTest, DelaysWithinTheTolerancesAreOnPlan) {
 }
 
 TEST_F(ExecutionMonitorTest, BehindByMoreThanTheToleranceIsLate) {
-  const auto check = monitor.check(plan, RailPosition::atStation(1), 8.0);
+  const auto check = monitor.check(plan, RailPosition::atStation(1), 9.0);
   ASSERT_TRUE(check);
   EXPECT_EQ(check->progress, Progress::Late);
-  EXPECT_DOUBLE_EQ(check->delay_s, 3.0);
-  // On the segment 1-2, 2.5 m from 1 (the plan has it there at 7.5 s).
+  EXPECT_DOUBLE_EQ(check->delay_s, 3.0);  // the plan's centre left 1's zone at 6 s
+  // On the segment 1-2, 2.5 m from 1 (the plan has it within 1 m of there until 8.5 s).
   const auto segment = *map.findSegment(1, 2);
   ASSERT_EQ(map.segment(segment).a, 1u);
   const auto on = monitor.check(plan, RailPosition::onSegment(segment, 2.5), 11.0);
   ASSERT_TRUE(on);
   EXPECT_EQ(on->progress, Progress::Late);
-  EXPECT_DOUBLE_EQ(on->delay_s, 3.5);
+  EXPECT_DOUBLE_EQ(on->delay_s, 2.5);
   EXPECT_DOUBLE_EQ(on->arc_length_m, 7.5);
   EXPECT_EQ(on->station, 2u);  // its front (0.5 m ahead of its centre) is driving into 2
-  // Still at its start 3 s after it should have left.
-  EXPECT_EQ(monitor.check(plan, RailPosition::atStation(0), 3.0)->progress, Progress::Late);
+  // Still at its start 3 s after it should have left its zone (at 1 s).
+  EXPECT_EQ(monitor.check(plan, RailPosition::atStation(0), 4.0)->progress, Progress::Late);
+  EXPECT_EQ(monitor.check(plan, RailPosition::atStation(0), 3.0)->progress, Progress::OnPlan);
 }
 
 TEST_F(ExecutionMonitorTest, AheadByMoreThanTheToleranceIsAhead) {
-  const auto check = monitor.check(plan, RailPosition::atStation(2), 7.0);
+  const auto check = monitor.check(plan, RailPosition::atStation(2), 6.0);
   ASSERT_TRUE(check);
   EXPECT_EQ(check->progress, Progress::Ahead);
-  EXPECT_DOUBLE_EQ(check->delay_s, -3.0);
-  EXPECT_EQ(monitor.check(plan, RailPosition::atStation(3), 12.0)->progress, Progress::Ahead);
-  EXPECT_EQ(monitor.check(plan, RailPosition::atStation(3), 14.0)->progress, Progress::OnPlan);
+  EXPECT_DOUBLE_EQ(check->delay_s, -3.0);  // the plan's centre enters 2's zone at 9 s
+  EXPECT_EQ(monitor.check(plan, RailPosition::atStation(3), 11.0)->progress, Progress::Ahead);
+  EXPECT_EQ(monitor.check(plan, RailPosition::atStation(3), 13.0)->progress, Progress::OnPlan);
 }
 
 TEST_F(ExecutionMonitorTest, PositionsOffTheRouteOrMalformed) {
@@ -101,25 +107,26 @@ TEST_F(ExecutionMonitorTest, PositionsOffTheRouteOrMalformed) {
 }
 
 TEST_F(ExecutionMonitorTest, ALateEventKeepsThePlanUpToWhereTheRobotIs) {
-  // At 1 three seconds late at 8 s: the plan's front left 1 at 6.5 − 1 = 5.5 s,
+  // At 1 three seconds late at 9 s: the plan's front left 1 at 6.5 − 1 = 5.5 s,
   // so the event is dated then, at 1, delay 3.
-  const auto check = *monitor.check(plan, RailPosition::atStation(1), 8.0);
-  const auto event = monitor.lateEvent(plan, check, 8.0, -kInfiniteTime);
+  const auto check = *monitor.check(plan, RailPosition::atStation(1), 9.0);
+  const auto event = monitor.lateEvent(plan, check, 9.0, -kInfiniteTime);
   ASSERT_TRUE(event);
   EXPECT_EQ(event->where, 1u);
   EXPECT_DOUBLE_EQ(event->delay, 3.0);
   EXPECT_DOUBLE_EQ(event->now, 5.5);
   EXPECT_TRUE(event->exact);
   // Driving into 2, 3 s late, while the plan has its front in 2's zone: dated at the report.
-  const auto driving = *monitor.check(plan, RailPosition::onSegment(*map.findSegment(1, 2), 1.5), 9.5);
+  const auto driving = *monitor.check(plan, RailPosition::onSegment(*map.findSegment(1, 2), 1.5), 10.25);
   ASSERT_EQ(driving.progress, Progress::Late);
+  EXPECT_DOUBLE_EQ(driving.delay_s, 2.75);
   ASSERT_EQ(driving.station, 2u);
-  const auto at_report = monitor.lateEvent(plan, driving, 9.5, -kInfiniteTime);
+  const auto at_report = monitor.lateEvent(plan, driving, 10.25, -kInfiniteTime);
   ASSERT_TRUE(at_report);
   EXPECT_EQ(at_report->where, 2u);
-  EXPECT_DOUBLE_EQ(at_report->now, 9.5);
+  EXPECT_DOUBLE_EQ(at_report->now, 10.25);  // its front leaves 2 at 11.5 − 1 s
   // The last event came after the plan had it leave 1: the coordinator's view then.
-  const auto after = monitor.lateEvent(plan, check, 8.0, 7.0);
+  const auto after = monitor.lateEvent(plan, check, 9.0, 7.0);
   ASSERT_TRUE(after);
   EXPECT_FALSE(after->exact);
   EXPECT_EQ(after->where, 2u);
@@ -127,9 +134,9 @@ TEST_F(ExecutionMonitorTest, ALateEventKeepsThePlanUpToWhereTheRobotIs) {
   // Late on its way into its goal: no event.
   const auto last = *monitor.check(plan, RailPosition::atStation(3), 20.0);
   EXPECT_EQ(last.progress, Progress::OnPlan);
-  const auto into_goal = *monitor.check(plan, RailPosition::onSegment(*map.findSegment(2, 3), 3.0), 16.0);
+  const auto into_goal = *monitor.check(plan, RailPosition::onSegment(*map.findSegment(2, 3), 3.0), 17.0);
   ASSERT_EQ(into_goal.progress, Progress::Late);
-  EXPECT_FALSE(monitor.lateEvent(plan, into_goal, 16.0, -kInfiniteTime));
+  EXPECT_FALSE(monitor.lateEvent(plan, into_goal, 17.0, -kInfiniteTime));
 }
 
 TEST_F(ExecutionMonitorTest, PositionsFromARailLocalizerEstimate) {

@@ -282,7 +282,10 @@ TEST(FleetSessionTest, TheMonitorTurnsLateReportsIntoLateEventsAndLeavesTheRestA
     ASSERT_EQ(late.status, SessionStatus::Ok) << where << ": " << late.message;
     ASSERT_TRUE(late.check);
     EXPECT_EQ(late.check->progress, Progress::Late) << where;
-    EXPECT_NEAR(late.check->delay_s, delay, 1e-9) << where;
+    // Behind the last time the plan has it within half a zone past the station.
+    const double zone = 0.5 * session.config().kinematics.station_zone_m;
+    const double behind = leaves + delay - route.plannedTimesAt(s_i + zone).second;
+    EXPECT_NEAR(late.check->delay_s, behind, 1e-9) << where;
     ASSERT_TRUE(late.late) << where;
     ASSERT_TRUE(late.coordinated) << where;
     EXPECT_TRUE(late.late->exact) << where;
@@ -294,7 +297,7 @@ TEST(FleetSessionTest, TheMonitorTurnsLateReportsIntoLateEventsAndLeavesTheRestA
     const auto& now = session.coordinator().itinerary(id);
     ASSERT_GT(now.visits.size(), i) << where;
     for (std::size_t v = 0; v < i; ++v) EXPECT_EQ(now.visits[v].t_out, plan.visits[v].t_out) << where;
-    EXPECT_GE(now.visits[i].t_out, plan.visits[i].t_out + delay - 1e-9) << where;
+    EXPECT_GE(now.visits[i].t_out, plan.visits[i].t_out + late.check->delay_s - 1e-9) << where;
     // Reported again where the new plan has it: on plan, or one more late
     // event when the new plan turns at the station (robotLate keeps the
     // planned entry, so a turn's longer pass is timed from it; the next

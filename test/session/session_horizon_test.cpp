@@ -14,6 +14,7 @@ namespace rail_planner::session {
 namespace {
 
 using common::RobotId;
+using common::StationIndex;
 using common::Time;
 using coordination::RobotStatus;
 using coordination::test::expectUntouched;
@@ -130,6 +131,20 @@ TEST(SessionHorizonTest, EventsAndReportsBetweenTicksKeepTheWindowConflictFree) 
           const auto id = coordination::test::randomRobot(rng, session.coordinator(),
                                                           {RobotStatus::Planned, RobotStatus::Held});
           if (!id) continue;
+          // Not in the zone where a robot not yet released will appear: a
+          // breakdown there leaves that robot no place to be (the
+          // coordinator reports such a conflict, it cannot resolve it).
+          const auto& c = session.coordinator();
+          StationIndex here = common::kNoStation;
+          for (const auto& v : c.itinerary(*id).visits) {
+            if (v.t_in <= now) here = v.station;
+          }
+          bool someones_start = false;
+          for (const RobotId other : c.robots()) {
+            someones_start = someones_start ||
+                             (other != *id && c.request(other).start == here && c.request(other).release_time > now);
+          }
+          if (someones_start) continue;
           what = "fault";
           r = session.robotFault(*id, now);
           break;

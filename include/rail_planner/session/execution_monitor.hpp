@@ -62,8 +62,8 @@ const char* toString(Progress progress);
 /// The monitor's finding for one reported position.
 struct ExecutionCheck {
   Progress progress = Progress::OnPlan;
-  /// Schedule delay (localization::PlannedRoute::delay()): > 0 behind its
-  /// windows (late), < 0 ahead, 0 where the plan has it then.
+  /// Schedule delay: > 0 behind its windows (late), < 0 ahead, 0 within
+  /// half a station zone of where the plan has it then (see ExecutionMonitor).
   common::Duration delay_s = 0.0;
   double arc_length_m = 0.0;        ///< where it is along its itinerary's route
   std::size_t visit = 0;            ///< the visit whose zone its front is in or driving into
@@ -101,9 +101,13 @@ localization::PlannedRoute plannedRoute(const track::TrackMap& map, const timing
  * and says whether it is on plan, late or ahead, with tolerances. Pure (no
  * state): the fleet session keeps the plans and applies what it finds.
  *
- * A position is placed on the itinerary's route at the arc length nearest to
- * where the plan has the robot at the report's time (a route may pass a
- * station twice); its schedule delay is PlannedRoute::delay() there.
+ * A position is placed on the itinerary's route at the arc length s nearest
+ * to where the plan has the robot at the report's time (a route may pass a
+ * station twice). Its schedule delay allows half a station zone (L_n / 2) in
+ * space, the planner's own unit: late by t − (the last time the plan has the
+ * robot at s + L_n/2) when positive, ahead by t − (the first time at
+ * s − L_n/2) when negative, else 0. So a robot in the zone the plan has it
+ * wait in is on plan, and one reported "at a station" is anywhere in its zone.
  *
  * A late robot becomes Coordinator::robotLate(where, delay, now): `where` is
  * the visit its front is in or driving into (as the coordinator positions
