@@ -2,7 +2,7 @@
 // 20,000-station fab network (../shared/data/fab/fab20k.map, the
 // track::Kinematics defaults) with fleets of 100 and 1,000 robots released
 // one a second between load ports (as coordination_bench), whole plans:
-//  * BM_ReportPosition: each robot reports where its plan has it ten times a
+//  * BM_ReportPosition: each robot reports where its plan has it `hz` times a
 //    second of plan time, round robin (on plan, so nothing changes): the
 //    execution monitor's cost per report, the ROS node's or LCM bridge's
 //    per-message work;
@@ -21,6 +21,7 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <tuple>
 
 #include "rail_planner/session/fleet_session.hpp"
 #include "rail_planner/track/moving_ai_loader.hpp"
@@ -99,12 +100,13 @@ void report(benchmark::State& state, Kind kind) {
   std::size_t k = 0;
   std::size_t changed = 0;
   std::size_t not_ok = 0;
-  // Round robin in plan time, as a live fleet reports: every robot ten times
-  // a second (a UWB tag's rate), the clock never going back (each benchmark
-  // run goes on from where the last one stopped).
-  static std::map<std::pair<std::size_t, int>, double> clocks;
-  double& t = clocks[{f->robots.size(), static_cast<int>(kind)}];
-  const double step = 0.1 / static_cast<double>(f->robots.size());
+  // Round robin in plan time, as a live fleet reports: every robot `hz` times
+  // a second (10: a UWB tag's rate), the clock never going back (each
+  // benchmark run goes on from where the last one stopped).
+  const double rate_hz = static_cast<double>(state.range(1));
+  static std::map<std::tuple<std::size_t, int, double>, double> clocks;
+  double& t = clocks[{f->robots.size(), static_cast<int>(kind), rate_hz}];
+  const double step = 1.0 / (rate_hz * static_cast<double>(f->robots.size()));
   for (auto _ : state) {
     const common::RobotId id = f->robots[k++ % f->robots.size()];
     t += step;
@@ -145,8 +147,17 @@ void BM_RejectedEvent(benchmark::State& state) {
   }
 }
 
-BENCHMARK(BM_ReportPosition)->ArgName("robots")->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_ReportFix)->ArgName("robots")->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ReportPosition)
+    ->ArgNames({"robots", "hz"})
+    ->Args({100, 10})
+    ->Args({1000, 10})
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ReportFix)
+    ->ArgNames({"robots", "hz"})
+    ->Args({100, 10})
+    ->Args({1000, 10})
+    ->Args({100, 1})  // one fix a second: the filter lags out of spurs (see `changed`)
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RejectedEvent)->ArgName("robots")->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
