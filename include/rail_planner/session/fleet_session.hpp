@@ -127,17 +127,41 @@ class FleetSession {
 
   /**
    * A robot will leave `where` `delay` later than planned (Coordinator::robotLate()).
+   * @param robot the late robot (Planned)
+   * @param where a station of its remaining route, before its goal
+   * @param delay how much later, finite and > 0
    * @param now when it is known; default: when it comes into `where`
+   * @return the changes; OutOfOrder or Rejected (nothing changed) otherwise
    */
   SessionResult robotLate(common::RobotId robot, common::StationIndex where, common::Duration delay,
                           std::optional<common::Time> now = std::nullopt);
-  /// A robot breaks down where it is (Coordinator::robotFault()).
+  /**
+   * A robot breaks down where it is (Coordinator::robotFault()).
+   * @param robot a robot that is not faulted
+   * @param now when
+   * @return the changes; OutOfOrder or Rejected (nothing changed) otherwise
+   */
   SessionResult robotFault(common::RobotId robot, common::Time now);
-  /// A fault is cleared (Coordinator::faultCleared()).
+  /**
+   * A fault is cleared (Coordinator::faultCleared()).
+   * @param robot a faulted robot
+   * @param now when
+   * @return the changes; OutOfOrder or Rejected (nothing changed) otherwise
+   */
   SessionResult faultCleared(common::RobotId robot, common::Time now);
-  /// A new robot, or a parked robot's new task (Coordinator::addRequest()).
+  /**
+   * A new robot, or a parked robot's new task (Coordinator::addRequest()).
+   * @param request a new robot's (its start free), or a parked robot's from where it is parked
+   * @param now when it comes in
+   * @return the changes; OutOfOrder or Rejected (nothing changed) otherwise
+   */
   SessionResult addRequest(const planning::Request& request, common::Time now);
-  /// A robot leaves the fleet (Coordinator::removeRobot()).
+  /**
+   * A robot leaves the fleet (Coordinator::removeRobot()).
+   * @param robot the robot
+   * @param now when
+   * @return the changes; OutOfOrder or Rejected (nothing changed) otherwise
+   */
   SessionResult removeRobot(common::RobotId robot, common::Time now);
 
   /**
@@ -145,6 +169,8 @@ class FleetSession {
    * when a roll is due (now >= nextRoll()); otherwise does nothing
    * (SessionResult::coordinated false). Call it on a timer, at least every
    * roll period.
+   * @param now the time (finite, not before the last event)
+   * @return the roll's changes (coordinated), or nothing done
    */
   SessionResult tick(common::Time now);
 
@@ -153,7 +179,10 @@ class FleetSession {
    * tolerance: a late event is played (SessionResult::late, ::event);
    * ahead beyond it: SessionResult::check says so, nothing changes.
    * Robots that are not underway are not monitored (Progress::NotUnderway).
-   * @return Rejected for an unknown robot, a station or segment outside the
+   * @param robot the robot
+   * @param position where its centre is
+   * @param t when (not before the last event)
+   * @return the check and any late event; Rejected for an unknown robot, a station or segment outside the
    *         map, an offset off its segment, a position off the robot's route
    */
   SessionResult reportPosition(common::RobotId robot, const RailPosition& position, common::Time t);
@@ -166,7 +195,12 @@ class FleetSession {
    * as in reportPosition(). SessionResult::fix says what the localizer did.
    * One track snapper serves all the robots' localizers. A robot whose plan
    * does not move (one visit), or that is not underway, is not monitored.
-   * @return Rejected for an unknown robot, a non-finite fix or a covariance
+   * @param robot the robot
+   * @param t the fix's time
+   * @param fix_m its x, y
+   * @param covariance its 2×2 covariance
+   * @return the localizer's outcome, the check and any late event; Rejected
+   *         for an unknown robot, a non-finite fix or a covariance
    *         that is not symmetric positive definite, localizer options out
    *         of range; OutOfOrder for a fix
    *         older than the robot's last one or than the last event
