@@ -38,6 +38,13 @@ find_package(nlohmann_json 3 QUIET)
 # ---------------------------------------------------------------- catkin ----
 set(RAIL_PLANNER_WITH_ROS OFF)
 if(RAIL_PLANNER_BUILD_ROS)
+  # catkin snapshots the devel space's environment (the env.sh that rostest
+  # and catkin's other ctest entries run under) when it is found, and a setup
+  # file only adds the directories that exist then. On a fresh build tree the
+  # Python messages do not exist yet, so the snapshot would lack PYTHONPATH and
+  # rospy nodes in rostests could not import our messages until a second
+  # configure. Making the directory first gives the snapshot its PYTHONPATH.
+  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/devel/lib/python3/dist-packages)
   find_package(catkin QUIET COMPONENTS roscpp std_msgs geometry_msgs visualization_msgs message_generation)
   if(catkin_FOUND)
     set(RAIL_PLANNER_WITH_ROS ON)
