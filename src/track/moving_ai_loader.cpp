@@ -11,9 +11,9 @@
 #include <tuple>
 #include <utility>
 
+#include "common/problem_collector.hpp"
+#include "common/text_file.hpp"
 #include "track/internal/grid_builder.hpp"
-#include "track/internal/problem_collector.hpp"
-#include "track/internal/text_file.hpp"
 
 namespace rail_planner::track {
 
@@ -94,7 +94,7 @@ struct MapHeader {
   std::optional<std::size_t> map_line;  // index of the "map" line
 };
 
-MapHeader parseHeader(const std::vector<std::string>& lines, internal::ProblemCollector& problems) {
+MapHeader parseHeader(const std::vector<std::string>& lines, common::ProblemCollector& problems) {
   MapHeader header;
   for (std::size_t i = 0; i < lines.size(); ++i) {
     const std::vector<std::string> tokens = splitWhitespace(lines[i]);
@@ -166,8 +166,8 @@ std::optional<common::StationIndex> MovingAiMap::stationAt(int x, int y) const {
 MovingAiMap parseMovingAiMap(const std::string& text, const std::string& file_name,
                              double cell_m) {
   requireCellSize(cell_m, "parseMovingAiMap");
-  internal::ProblemCollector problems(file_name);
-  const std::vector<std::string> lines = internal::splitLines(text);
+  common::ProblemCollector problems(file_name);
+  const std::vector<std::string> lines = common::splitLines(text);
   const MapHeader header = parseHeader(lines, problems);
   if (!problems.empty()) problems.throwIfAny();
 
@@ -233,14 +233,14 @@ MovingAiMap parseMovingAiMap(const std::string& text, const std::string& file_na
 
 MovingAiMap loadMovingAiMap(const std::string& path, double cell_m) {
   requireCellSize(cell_m, "loadMovingAiMap");
-  return parseMovingAiMap(internal::readTextFile(path), path, cell_m);
+  return parseMovingAiMap(common::readTextFile(path), path, cell_m);
 }
 
 std::vector<ScenarioAgent> parseMovingAiScenario(const std::string& text,
                                                  const std::string& file_name,
                                                  std::size_t max_agents) {
-  internal::ProblemCollector problems(file_name);
-  const std::vector<std::string> lines = internal::splitLines(text);
+  common::ProblemCollector problems(file_name);
+  const std::vector<std::string> lines = common::splitLines(text);
   std::vector<ScenarioAgent> agents;
   std::size_t i = 0;
   while (i < lines.size() && isBlank(lines[i])) ++i;
@@ -320,12 +320,12 @@ std::vector<ScenarioAgent> parseMovingAiScenario(const std::string& text,
 }
 
 std::vector<ScenarioAgent> loadMovingAiScenario(const std::string& path, std::size_t max_agents) {
-  return parseMovingAiScenario(internal::readTextFile(path), path, max_agents);
+  return parseMovingAiScenario(common::readTextFile(path), path, max_agents);
 }
 
 void checkScenarioAgainstMap(const std::vector<ScenarioAgent>& agents, const MovingAiMap& map,
                              const std::string& scenario_file) {
-  internal::ProblemCollector problems(scenario_file);
+  common::ProblemCollector problems(scenario_file);
   std::map<std::pair<int, int>, int> start_line;
   std::map<std::pair<int, int>, int> goal_line;
   for (const ScenarioAgent& agent : agents) {

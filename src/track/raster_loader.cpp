@@ -4,9 +4,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "track/internal/problem_collector.hpp"
+#include "common/problem_collector.hpp"
+#include "common/text_file.hpp"
 #include "track/internal/raster_grid.hpp"
-#include "track/internal/text_file.hpp"
 
 namespace rail_planner::track {
 
@@ -24,20 +24,20 @@ void requireCellSize(double cell_m, const char* where) {
 
 TrackMap parseRaster(const std::string& text, double cell_m, const std::string& file_name) {
   requireCellSize(cell_m, "parseRaster");
-  internal::ProblemCollector problems(file_name);
+  common::ProblemCollector problems(file_name);
   // In a raster file, row r is line r + 1 and column c is column c + 1.
   const internal::RasterLocator locate = [](std::size_t row, std::size_t column) {
     return internal::TextLocation{static_cast<int>(row + 1), static_cast<int>(column + 1)};
   };
   std::optional<internal::GridTrack> grid =
-      internal::parseRasterRows(internal::splitLines(text), cell_m, "", locate, problems);
+      internal::parseRasterRows(common::splitLines(text), cell_m, "", locate, problems);
   problems.throwIfAny();
   return std::move(grid->track);
 }
 
 TrackMap loadRasterFile(const std::string& path, double cell_m) {
   requireCellSize(cell_m, "loadRasterFile");
-  return parseRaster(internal::readTextFile(path), cell_m, path);
+  return parseRaster(common::readTextFile(path), cell_m, path);
 }
 
 }  // namespace rail_planner::track

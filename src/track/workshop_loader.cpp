@@ -1,6 +1,5 @@
 #include "rail_planner/track/workshop_loader.hpp"
 
-#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -15,208 +14,24 @@
 #include <utility>
 #include <vector>
 
-#include "track/internal/problem_collector.hpp"
+#include "common/problem_collector.hpp"
+#include "common/text_file.hpp"
+#include "common/yaml_reader.hpp"
 #include "track/internal/raster_grid.hpp"
-#include "track/internal/text_file.hpp"
 
 namespace rail_planner::track {
 
 namespace {
 
-using internal::ProblemCollector;
-
-// yaml-cpp marks are 0-based; messages are 1-based. A null mark is "unknown" (0).
-int lineOf(const YAML::Mark& mark) { return mark.is_null() ? 0 : mark.line + 1; }
-int columnOf(const YAML::Mark& mark) { return mark.is_null() ? 0 : mark.column + 1; }
-
-std::string typeName(const YAML::Node& node) {
-  switch (node.Type()) {
-    case YAML::NodeType::Null: return "nothing";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a mapping";
-    case YAML::NodeType::Scalar: return "\"" + node.Scalar() + "\"";
-    case YAML::NodeType::Undefined: break;
-  }
-  return "an undefined node";
-}
-
-std::string shortened(std::string text) {
-  constexpr std::size_t kShown = 40;
-  for (char& c : text) {
-    const auto byte = static_cast<unsigned char>(c);
-    if (byte < 0x20 || byte == 0x7f) c = '?';
-  }
-  if (text.size() > kShown) text = text.substr(0, kShown) + "...";
-  return text;
-}
-
-std::string join(std::initializer_list<const char*> keys) {
-  std::string out;
-  for (const char* key : keys) {
-    if (!out.empty()) out += ", ";
-    out += key;
-  }
-  return out;
-}
-
-/// One key of a mapping, with where it and its value are.
-struct Entry {
-  std::string key;
-  YAML::Node value;
-  YAML::Mark key_mark;
-  /// Where to point at the value: a null value's own mark is the next token's.
-  YAML::Mark valueMark() const {
-    return value.IsNull() || value.Mark().is_null() ? key_mark : value.Mark();
-  }
-};
-
-/// The checked keys of one mapping.
-class Fields {
- public:
-  Fields(std::string path, YAML::Mark mark) : path_(std::move(path)), mark_(mark) {}
-
-  const Entry* find(const std::string& key) const {
-    for (const Entry& entry : entries_) {
-      if (entry.key == key) return &entry;
-    }
-    return nullptr;
-  }
-  bool has(const std::string& key) const { return find(key) != nullptr; }
-  std::string pathOf(const std::string& key) const {
-    return path_.empty() ? key : path_ + "." + key;
-  }
-  const std::string& path() const { return path_; }
-  const YAML::Mark& mark() const { return mark_; }
-  void add(Entry entry) { entries_.push_back(std::move(entry)); }
-
- private:
-  std::string path_;
-  YAML::Mark mark_;
-  std::vector<Entry> entries_;
-};
-
-/// Reads typed values out of the YAML tree, reporting every problem.
-class Reader {
- public:
-  explicit Reader(ProblemCollector& problems) : problems_(problems) {}
-
-  void report(const std::string& path, const YAML::Mark& mark, std::string message) {
-    problems_.add(path, lineOf(mark), columnOf(mark), std::move(message));
-  }
-
-  /// The keys of a mapping: reports a non-mapping, non-string and duplicate keys,
-  /// unknown keys and missing required keys. nullopt when `node` is no mapping.
-  std::optional<Fields> fields(const YAML::Node& node, const YAML::Mark& fallback,
-                               const std::string& path,
-                               std::initializer_list<const char*> required,
-                               std::initializer_list<const char*> optional) {
-    const YAML::Mark mark = node.Mark().is_null() || node.IsNull() ? fallback : node.Mark();
-    if (!node.IsMap()) {
-      report(path, mark, "expected a mapping, got " + shortened(typeName(node)));
-      return std::nullopt;
-    }
-    Fields out(path, mark);
-    for (auto it = node.begin(); it != node.end(); ++it) {
-      // Copies: the iterator's pair is a temporary proxy.
-      const YAML::Node key_node = it->first;
-      const YAML::Node value_node = it->second;
-      if (!key_node.IsScalar()) {
-        report(path, key_node.Mark(), "a key must be a plain string, got " + typeName(key_node));
-        continue;
-      }
-      Entry entry{key_node.Scalar(), value_node, key_node.Mark()};
-      const std::string key_path = out.pathOf(entry.key);
-      if (const Entry* first = out.find(entry.key)) {
-        report(key_path, entry.key_mark,
-               "duplicate key (first on line " + std::to_string(lineOf(first->key_mark)) + ")");
-        continue;
-      }
-      bool known = false;
-      for (const char* k : required) known = known || entry.key == k;
-      for (const char* k : optional) known = known || entry.key == k;
-      if (!known) {
-        std::string expected = join(required);
-        if (optional.size() > 0) {
-          expected += (expected.empty() ? "optional " : "; optional ") + join(optional);
-        }
-        report(out.pathOf(shortened(entry.key)), entry.key_mark,
-               "unknown key (expected " + expected + ")");
-        continue;
-      }
-      out.add(std::move(entry));
-    }
-    for (const char* k : required) {
-      if (!out.has(k)) report(out.pathOf(k), mark, "missing required key");
-    }
-    return out;
-  }
-
-  /// A scalar decoded as T; quoted scalars are strings, never numbers.
-  template <typename T>
-  std::optional<T> scalar(const Entry& entry, const std::string& path, const char* what) {
-    const YAML::Node& node = entry.value;
-    T value{};
-    if (!node.IsScalar() || node.Tag() == "!" || !YAML::convert<T>::decode(node, value)) {
-      report(path, entry.valueMark(),
-             std::string("expected ") + what + ", got " + shortened(typeName(node)));
-      return std::nullopt;
-    }
-    return value;
-  }
-
-  std::optional<double> number(const Fields& fields, const char* key) {
-    const Entry* entry = fields.find(key);
-    if (entry == nullptr) return std::nullopt;
-    const std::optional<double> value = scalar<double>(*entry, fields.pathOf(key), "a number");
-    if (value && !std::isfinite(*value)) {
-      report(fields.pathOf(key), entry->valueMark(), "expected a finite number, got " +
-                                                         shortened(entry->value.Scalar()));
-      return std::nullopt;
-    }
-    return value;
-  }
-
-  template <typename Int>
-  std::optional<Int> integer(const Fields& fields, const char* key) {
-    const Entry* entry = fields.find(key);
-    if (entry == nullptr) return std::nullopt;
-    return scalar<Int>(*entry, fields.pathOf(key), "an integer");
-  }
-
-  std::optional<std::string> string(const Fields& fields, const char* key) {
-    const Entry* entry = fields.find(key);
-    if (entry == nullptr) return std::nullopt;
-    if (!entry->value.IsScalar()) {
-      report(fields.pathOf(key), entry->valueMark(),
-             "expected a string, got " + shortened(typeName(entry->value)));
-      return std::nullopt;
-    }
-    return entry->value.Scalar();
-  }
-
-  /// The items of a list entry; nullopt (reported) when it is not a list.
-  std::optional<std::vector<YAML::Node>> list(const Fields& fields, const char* key) {
-    const Entry* entry = fields.find(key);
-    if (entry == nullptr) return std::nullopt;
-    if (!entry->value.IsSequence()) {
-      report(fields.pathOf(key), entry->valueMark(),
-             "expected a list, got " + shortened(typeName(entry->value)));
-      return std::nullopt;
-    }
-    std::vector<YAML::Node> items;
-    for (auto it = entry->value.begin(); it != entry->value.end(); ++it) items.push_back(*it);
-    return items;
-  }
-
-  std::size_t problemCount() const { return problems_.size(); }
-
- private:
-  ProblemCollector& problems_;
-};
-
-std::string indexed(const std::string& path, std::size_t index) {
-  return path + "[" + std::to_string(index) + "]";
-}
+using common::ProblemCollector;
+using common::yaml::Entry;
+using common::yaml::Fields;
+using common::yaml::Reader;
+using common::yaml::columnOf;
+using common::yaml::describe;
+using common::yaml::indexed;
+using common::yaml::lineOf;
+using common::yaml::shortened;
 
 /// Reads `kinematics:`; nullopt when any key is missing or bad.
 std::optional<Kinematics> readKinematics(Reader& reader, const Fields& top) {
@@ -252,17 +67,17 @@ std::optional<Kinematics> readKinematics(Reader& reader, const Fields& top) {
   return kinematics;
 }
 
-/// What the track reading leaves for the fleet checks.
-struct TrackResult {
-  bool usable = false;                  ///< the track had no problem: check fleet homes
-  std::set<common::StationId> ids;      ///< every station id that parsed
-};
-
 std::string describeLength(double length_m) {
   std::ostringstream out;
   out << length_m;
   return out.str();
 }
+
+/// What the track reading leaves for the fleet checks.
+struct TrackResult {
+  bool usable = false;                  ///< the track had no problem: check fleet homes
+  std::set<common::StationId> ids;      ///< every station id that parsed
+};
 
 void readExplicitTrack(Reader& reader, const Fields& track, const std::optional<Kinematics>& kin,
                        TrackMap& map, TrackResult& result) {
@@ -401,7 +216,7 @@ internal::RasterLocator rasterLocator(const Entry& rows, const std::vector<YAML:
     }
     // A literal block: row r is on the (r + 1)-th line after the `|`, indented
     // like its first non-empty line.
-    const std::vector<std::string> lines = internal::splitLines(yaml_text);
+    const std::vector<std::string> lines = common::splitLines(yaml_text);
     int indent = 0;
     for (std::size_t l = static_cast<std::size_t>(mark.line) + 1; l < lines.size(); ++l) {
       const std::size_t first = lines[l].find_first_not_of(' ');
@@ -454,14 +269,14 @@ void readRasterTrack(Reader& reader, const Fields& track, const std::optional<Ki
   std::vector<std::string> rows;
   std::vector<YAML::Node> items;
   if (rows_entry->value.IsScalar()) {
-    rows = internal::splitLines(rows_entry->value.Scalar());
+    rows = common::splitLines(rows_entry->value.Scalar());
   } else if (rows_entry->value.IsSequence()) {
     for (auto it = rows_entry->value.begin(); it != rows_entry->value.end(); ++it) {
       const YAML::Node row = *it;
       items.push_back(row);
       const std::string path = indexed(raster->pathOf("rows"), items.size() - 1);
       if (!row.IsScalar()) {
-        reader.report(path, row.Mark(), "expected a string row, got " + shortened(typeName(row)));
+        reader.report(path, row.Mark(), "expected a string row, got " + describe(row));
         rows.emplace_back();
       } else {
         rows.push_back(row.Scalar());
@@ -470,7 +285,7 @@ void readRasterTrack(Reader& reader, const Fields& track, const std::optional<Ki
   } else {
     reader.report(raster->pathOf("rows"), rows_entry->valueMark(),
                   "expected a block string `rows: |` (or a list of quoted rows), got " +
-                      shortened(typeName(rows_entry->value)));
+                      describe(rows_entry->value));
     return;
   }
   if (reader.problemCount() != before || cell_m <= 0.0) return;
@@ -568,83 +383,6 @@ std::vector<RobotSpec> readFleet(Reader& reader, const Fields& top, const TrackR
   return fleet;
 }
 
-/// How many documents a YAML text holds, found without YAML::LoadAll.
-///
-/// yaml-cpp 0.7.0's LoadAll never returns on a stray ',' outside a flow
-/// collection (jbeder/yaml-cpp#1040, fixed upstream in #1319): the parser
-/// then yields a null document without consuming the token, again and again.
-/// We drive the parser ourselves, stop after three documents, and call a
-/// document that starts where the previous one started "stuck".
-struct DocumentScan {
-  int documents = 0;
-  bool stuck = false;
-  YAML::Mark stuck_mark;
-  YAML::Mark second_start;
-};
-
-class DocumentStartRecorder : public YAML::EventHandler {
- public:
-  void OnDocumentStart(const YAML::Mark& mark) override {
-    start_ = mark;
-    started_ = true;
-  }
-  void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                       YAML::EmitterStyle::value) override {}
-  void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                  YAML::EmitterStyle::value) override {}
-  void OnMapEnd() override {}
-
-  /// Forgets the last start; returns whether a document started since the last reset.
-  bool reset() {
-    const bool was = started_;
-    started_ = false;
-    return was;
-  }
-  const YAML::Mark& start() const { return start_; }
-
- private:
-  YAML::Mark start_;
-  bool started_ = false;
-};
-
-/// @throw YAML::Exception on a syntax error
-DocumentScan scanDocuments(const std::string& yaml_text) {
-  std::istringstream in(yaml_text);
-  YAML::Parser parser(in);
-  DocumentStartRecorder recorder;
-  DocumentScan scan;
-  std::optional<int> previous_pos;
-  for (int i = 0; i < 3; ++i) {
-    recorder.reset();
-    if (!parser.HandleNextDocument(recorder)) break;
-    if (!recorder.reset()) break;
-    const YAML::Mark start = recorder.start();
-    if (previous_pos && *previous_pos == start.pos) {
-      scan.stuck = true;
-      scan.stuck_mark = start;
-      return scan;
-    }
-    previous_pos = start.pos;
-    if (++scan.documents == 2) scan.second_start = start;
-  }
-  return scan;
-}
-
-/// "',' " or "byte 0x.." for the character at a mark, for messages.
-std::string describeTokenAt(const std::string& text, const YAML::Mark& mark) {
-  if (mark.pos < 0 || static_cast<std::size_t>(mark.pos) >= text.size()) return "token";
-  const char c = text[static_cast<std::size_t>(mark.pos)];
-  const auto byte = static_cast<unsigned char>(c);
-  if (byte >= 0x21 && byte < 0x7f) return std::string("'") + c + "'";
-  return "byte " + std::to_string(byte);
-}
-
 void readDocument(const YAML::Node& root, const std::string& yaml_text, ProblemCollector& problems,
                   WorkshopConfig& config) {
   Reader reader(problems);
@@ -680,34 +418,19 @@ WorkshopConfig parseWorkshopConfig(const std::string& yaml_text,
   WorkshopConfig config;
   config.source_file = file_name_for_messages;
   config.name = std::filesystem::path(file_name_for_messages).stem().string();
-  try {
-    const DocumentScan scan = scanDocuments(yaml_text);
-    if (scan.stuck) {
-      problems.add("", lineOf(scan.stuck_mark), columnOf(scan.stuck_mark),
-                   "YAML error: unexpected " + describeTokenAt(yaml_text, scan.stuck_mark) +
-                       " outside a flow collection");
-    } else if (scan.documents > 1) {
-      problems.add("", lineOf(scan.second_start), columnOf(scan.second_start),
-                   "a second YAML document starts here; expected one document");
+  if (const std::optional<YAML::Node> root = common::yaml::parseDocument(yaml_text, problems)) {
+    if (root->IsNull()) {
+      problems.add("", 0, 0, "the file is empty: expected kinematics, track and fleet");
     } else {
-      const YAML::Node root = scan.documents == 0 ? YAML::Node() : YAML::Load(yaml_text);
-      if (root.IsNull()) {
-        problems.add("", 0, 0, "the file is empty: expected kinematics, track and fleet");
-      } else {
-        readDocument(root, yaml_text, problems, config);
-      }
+      readDocument(*root, yaml_text, problems, config);
     }
-  } catch (const YAML::Exception& error) {
-    // Syntax errors, and (defensively) anything else yaml-cpp throws.
-    problems.add("", lineOf(error.mark), columnOf(error.mark),
-                 "YAML error: " + (error.msg.empty() ? std::string(error.what()) : error.msg));
   }
   problems.throwIfAny();
   return config;
 }
 
 WorkshopConfig loadWorkshopConfig(const std::string& path) {
-  return parseWorkshopConfig(internal::readTextFile(path), path);
+  return parseWorkshopConfig(common::readTextFile(path), path);
 }
 
 }  // namespace rail_planner::track

@@ -30,7 +30,7 @@ std::string describe(char c) {
 std::optional<GridTrack> parseRasterRows(std::vector<std::string> rows, double cell_m,
                                          const std::string& key_path,
                                          const RasterLocator& locate,
-                                         ProblemCollector& problems) {
+                                         common::ProblemCollector& problems) {
   while (!rows.empty() && rows.back().empty()) rows.pop_back();
   if (rows.empty()) {
     const TextLocation at = locate(0, 0);

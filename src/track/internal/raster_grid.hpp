@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "track/internal/grid_builder.hpp"
-#include "track/internal/problem_collector.hpp"
+#include "common/problem_collector.hpp"
 
 namespace rail_planner::track::internal {
 
@@ -33,6 +33,6 @@ using RasterLocator = std::function<TextLocation(std::size_t row, std::size_t co
 std::optional<GridTrack> parseRasterRows(std::vector<std::string> rows, double cell_m,
                                          const std::string& key_path,
                                          const RasterLocator& locate,
-                                         ProblemCollector& problems);
+                                         common::ProblemCollector& problems);
 
 }  // namespace rail_planner::track::internal

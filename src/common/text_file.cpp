@@ -1,4 +1,4 @@
-#include "track/internal/text_file.hpp"
+#include "common/text_file.hpp"
 
 #include <cerrno>
 #include <cstring>
@@ -8,21 +8,21 @@
 
 #include "rail_planner/common/config_error.hpp"
 
-namespace rail_planner::track::internal {
+namespace rail_planner::common {
 
 std::string readTextFile(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
-    throw common::ConfigError(path, "", 0, 0, "cannot read file: it is a directory");
+    throw ConfigError(path, "", 0, 0, "cannot read file: it is a directory");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    throw common::ConfigError(path, "", 0, 0,
+    throw ConfigError(path, "", 0, 0,
                               std::string("cannot open file: ") + std::strerror(errno));
   }
   std::ostringstream contents;
   contents << in.rdbuf();
-  if (in.bad()) throw common::ConfigError(path, "", 0, 0, "cannot read file");
+  if (in.bad()) throw ConfigError(path, "", 0, 0, "cannot read file");
   return contents.str();
 }
 
@@ -40,4 +40,4 @@ std::vector<std::string> splitLines(const std::string& text) {
   return lines;
 }
 
-}  // namespace rail_planner::track::internal
+}  // namespace rail_planner::common

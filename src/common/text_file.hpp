@@ -3,13 +3,14 @@
 #include <string>
 #include <vector>
 
-namespace rail_planner::track::internal {
+// Library-private (src/, never installed): the config loaders' file access.
+namespace rail_planner::common {
 
 /**
  * Reads a whole file as bytes.
  * @param path the file
  * @return its contents
- * @throw common::ConfigError naming the file when it cannot be opened or read
+ * @throw ConfigError naming the file when it cannot be opened or read
  */
 std::string readTextFile(const std::string& path);
 
@@ -17,4 +18,4 @@ std::string readTextFile(const std::string& path);
 /// newline does not start another line.
 std::vector<std::string> splitLines(const std::string& text);
 
-}  // namespace rail_planner::track::internal
+}  // namespace rail_planner::common

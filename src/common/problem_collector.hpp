@@ -7,9 +7,11 @@
 
 #include "rail_planner/common/config_error.hpp"
 
-namespace rail_planner::track::internal {
+namespace rail_planner::common {
 
 /**
+ * Library-private (src/, never installed): shared by every config loader.
+ *
  * Gathers the problems of one file so that a loader can report them all at
  * once. A garbage file can yield a problem per byte (or, through YAML aliases,
  * far more), so collection stops at kMaxProblems: the error then says so.
@@ -20,13 +22,13 @@ class ProblemCollector {
 
   explicit ProblemCollector(std::string file) : file_(std::move(file)) {}
 
-  /// Records a problem. @throw common::ConfigError once kMaxProblems are recorded
+  /// Records a problem. @throw ConfigError once kMaxProblems are recorded
   void add(std::string key_path, int line, int column, std::string message) {
     problems_.push_back({std::move(key_path), line, column, std::move(message)});
     if (problems_.size() >= kMaxProblems) {
       problems_.push_back({"", 0, 0,
                            "too many problems, stopped after " + std::to_string(kMaxProblems)});
-      throw common::ConfigError(file_, problems_);
+      throw ConfigError(file_, problems_);
     }
   }
 
@@ -34,14 +36,14 @@ class ProblemCollector {
   std::size_t size() const { return problems_.size(); }
   const std::string& file() const { return file_; }
 
-  /// @throw common::ConfigError when any problem was recorded
+  /// @throw ConfigError when any problem was recorded
   void throwIfAny() const {
-    if (!problems_.empty()) throw common::ConfigError(file_, problems_);
+    if (!problems_.empty()) throw ConfigError(file_, problems_);
   }
 
  private:
   std::string file_;
-  std::vector<common::ConfigProblem> problems_;
+  std::vector<ConfigProblem> problems_;
 };
 
-}  // namespace rail_planner::track::internal
+}  // namespace rail_planner::common
