@@ -13,6 +13,7 @@
 #include <string>
 
 #include "cli/commands.hpp"
+#include "cli/session_flags.hpp"
 #include "rail_planner/planning/fleet_planner.hpp"
 #include "rail_planner/planning/request_loader.hpp"
 #include "rail_planner/session/fleet_session.hpp"
@@ -31,6 +32,7 @@ struct FleetArguments {
   bool lazy_starts = false;
   bool quiet = false;
   std::optional<double> horizon_s;
+  track::SessionSettings session;  ///< --late-tolerance, --ahead-tolerance, --call-deadline
 };
 
 void runFleet(const FleetArguments& args) {
@@ -48,8 +50,9 @@ void runFleet(const FleetArguments& args) {
 
   // The session adopts the plan as it is (so it could take events next) and
   // writes it.
-  session::SessionOptions session_options = session::sessionOptions(config);
-  if (args.horizon_s) session_options.horizon_s = *args.horizon_s;  // the command line overrides the file
+  track::SessionSettings overrides = args.session;  // the command line overrides the file
+  overrides.horizon_s = args.horizon_s;
+  const session::SessionOptions session_options = session::sessionOptions(config, {}, overrides);
   session::FleetSession session(config, session_options);
   const session::SessionResult seeded = session.seed(plan, requests);
   if (!seeded) throw std::runtime_error("the fleet session refused the plan: " + seeded.message);
@@ -87,6 +90,8 @@ void runFleet(const FleetArguments& args) {
               << session.horizonEnd() << " s), rolled every " << session_options.rollPeriod()
               << " s for the events that follow\n";
   }
+  const std::string monitor = monitorSummary(config.session, args.session, session_options);
+  if (!monitor.empty()) std::cout << "session: " << monitor << '\n';
   exitCode() = plan.complete() ? 0 : 3;
 }
 
@@ -120,6 +125,7 @@ void registerFleetCommands(CLI::App& app) {
                       "the fleet session's rolling-horizon window in seconds for events after the plan "
                       "(overrides the workshop's session.horizon_s; the plan itself is whole)")
       ->check(CLI::PositiveNumber);
+  addSessionFlags(*command, args->session);
   command->callback([args]() { runFleet(*args); });
 }
 

@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/session_flags.hpp"
 #include "rail_planner/common/config_error.hpp"
 #include "rail_planner/coordination/coordinator.hpp"
 #include "rail_planner/coordination/scenario.hpp"
@@ -43,6 +44,7 @@ struct PlanArgs {
   std::string out;
   bool list_conflicts = false;
   std::optional<double> horizon_s;
+  track::SessionSettings session;  ///< --late-tolerance, --ahead-tolerance, --call-deadline
 };
 
 std::string fixed(double value, int digits = 1) {
@@ -188,8 +190,9 @@ void runPlan(const PlanArgs& args) {
   const Scenario scenario = coordination::loadScenario(scenarioPath(args.config, args.scenario));
   session::SessionOptions options;
   options.bound_replanning_by_delay_waiting = false;  // Table 7 shows both figures
-  options = session::sessionOptions(config, options);
-  if (args.horizon_s) options.horizon_s = *args.horizon_s;  // the command line overrides the file
+  track::SessionSettings overrides = args.session;  // the command line overrides the file
+  overrides.horizon_s = args.horizon_s;
+  options = session::sessionOptions(config, options, overrides);
   session::FleetSession session(config, options);
   const auto& map = session.map();
   const std::string out_dir = args.out.empty() ? "out/plan/" + scenario.name : args.out;
@@ -218,6 +221,8 @@ void runPlan(const PlanArgs& args) {
     out << "rolling horizon: " << fixed(options.horizon_s) << " s, rolled " << run.rolls << " times every "
         << fixed(options.rollPeriod()) << " s\n";
   }
+  const std::string monitor = monitorSummary(config.session, args.session, options);
+  if (!monitor.empty()) out << "session: " << monitor << '\n';
 
   out << "\nbefore coordination (each robot on its classic Dijkstra route, no regard to the others):\n";
   printPlanTable(out, session, report.before, classic_label);
@@ -301,6 +306,7 @@ void registerPlanCommand(CLI::App& app) {
                    "rolling-horizon window in seconds (overrides the workshop's session.horizon_s; "
                    "default: whole plans)")
       ->check(CLI::PositiveNumber);
+  addSessionFlags(*plan, args->session);
   plan->callback([args] { runPlan(*args); });
 }
 

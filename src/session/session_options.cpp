@@ -44,6 +44,17 @@ std::vector<std::pair<std::string, std::string>> rangeProblems(const SessionOpti
   return out;
 }
 
+/// Whether `settings` gives the key named `key` ("horizon_s", ...).
+bool isSet(const track::SessionSettings& settings, const std::string& key) {
+  if (key == "horizon_s") return settings.horizon_s.has_value();
+  if (key == "roll_period_s") return settings.roll_period_s.has_value();
+  if (key == "late_tolerance_s") return settings.late_tolerance_s.has_value();
+  if (key == "ahead_tolerance_s") return settings.ahead_tolerance_s.has_value();
+  if (key == "call_deadline_s") return settings.call_deadline_s.has_value();
+  if (key == "planner_time_limit_s") return settings.planner_time_limit_s.has_value();
+  return false;
+}
+
 }  // namespace
 
 double SessionOptions::rollPeriod() const {
@@ -78,11 +89,16 @@ SessionOptions applySettings(const track::SessionSettings& settings, SessionOpti
   return o;
 }
 
-SessionOptions sessionOptions(const track::WorkshopConfig& config, SessionOptions defaults) {
-  const SessionOptions o = applySettings(config.session, std::move(defaults));
+SessionOptions sessionOptions(const track::WorkshopConfig& config, SessionOptions defaults,
+                              const track::SessionSettings& overrides) {
+  const SessionOptions o = applySettings(overrides, applySettings(config.session, std::move(defaults)));
   std::vector<common::ConfigProblem> problems;
   for (const auto& [key, message] : rangeProblems(o)) {
-    problems.push_back(common::ConfigProblem{"session." + key, 0, 0, message});
+    const bool from_command_line = isSet(overrides, key);
+    const auto line = config.session.line_of.find(key);
+    const int at = from_command_line || line == config.session.line_of.end() ? 0 : line->second;
+    problems.push_back(common::ConfigProblem{
+        "session." + key, at, 0, message + (from_command_line ? " (set on the command line)" : "")});
   }
   if (!problems.empty()) {
     throw common::ConfigError(config.source_file.empty() ? config.name : config.source_file, problems);

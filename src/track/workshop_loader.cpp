@@ -73,6 +73,43 @@ std::string describeLength(double length_m) {
   return out.str();
 }
 
+/// Reads the optional `session:` section: each key a finite number > 0, and a
+/// roll period below the horizon when the file gives both.
+SessionSettings readSession(Reader& reader, const Fields& top) {
+  SessionSettings settings;
+  const Entry* entry = top.find("session");
+  if (entry == nullptr) return settings;
+  const std::optional<Fields> fields =
+      reader.fields(entry->value, entry->key_mark, "session", {},
+                    {"horizon_s", "roll_period_s", "late_tolerance_s", "ahead_tolerance_s",
+                     "call_deadline_s", "planner_time_limit_s"});
+  if (!fields) return settings;
+  const auto positive = [&](const char* key, std::optional<double>& out) {
+    const std::optional<double> value = reader.number(*fields, key);
+    if (!value) return;
+    if (*value <= 0.0) {
+      reader.report(fields->pathOf(key), fields->markOf(key),
+                    "must be > 0, got " + describeLength(*value));
+      return;
+    }
+    out = *value;
+    settings.line_of[key] = lineOf(fields->markOf(key));
+  };
+  positive("horizon_s", settings.horizon_s);
+  positive("roll_period_s", settings.roll_period_s);
+  positive("late_tolerance_s", settings.late_tolerance_s);
+  positive("ahead_tolerance_s", settings.ahead_tolerance_s);
+  positive("call_deadline_s", settings.call_deadline_s);
+  positive("planner_time_limit_s", settings.planner_time_limit_s);
+  if (settings.horizon_s && settings.roll_period_s && *settings.roll_period_s >= *settings.horizon_s) {
+    reader.report(fields->pathOf("roll_period_s"), fields->markOf("roll_period_s"),
+                  "must be below horizon_s (" + describeLength(*settings.horizon_s) +
+                      "), or the window runs out between rolls; got " +
+                      describeLength(*settings.roll_period_s));
+  }
+  return settings;
+}
+
 /// What the track reading leaves for the fleet checks.
 struct TrackResult {
   bool usable = false;                  ///< the track had no problem: check fleet homes
@@ -387,7 +424,7 @@ void readDocument(const YAML::Node& root, const std::string& yaml_text, ProblemC
                   WorkshopConfig& config) {
   Reader reader(problems);
   const std::optional<Fields> top =
-      reader.fields(root, YAML::Mark(), "", {"kinematics", "track"}, {"name", "fleet"});
+      reader.fields(root, YAML::Mark(), "", {"kinematics", "track"}, {"name", "fleet", "session"});
   if (!top) return;
   if (const auto name = reader.string(*top, "name")) {
     if (name->empty()) {
@@ -400,6 +437,7 @@ void readDocument(const YAML::Node& root, const std::string& yaml_text, ProblemC
   if (kinematics) config.kinematics = *kinematics;
   const TrackResult track = readTrack(reader, *top, kinematics, yaml_text, problems, config.track);
   config.fleet = readFleet(reader, *top, track, config.track);
+  config.session = readSession(reader, *top);
   // A safety net: the checks above already cover what TrackMap::check calls an error.
   if (problems.empty() && kinematics) {
     for (const TrackIssue& issue : config.track.check(*kinematics)) {

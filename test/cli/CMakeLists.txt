@@ -52,6 +52,36 @@ if(TARGET rail_planner_cli)
   rail_planner_cli_test(fleet_bad_config "fleet|--config|${data}/broken.yaml|--requests|${requests}" 2
     "-DEXPECT_STDERR=broken.yaml:2:[0-9]+: kinematics.v_s: ")
 
+  # The workshop's session: section, read by fleet and plan; the flags override it.
+  # The workshops are the demo with a section appended (lines 1 and 2 after the demo's).
+  file(READ ${demo} demo_text)
+  string(REGEX MATCHALL "\n" demo_newlines "${demo_text}")
+  list(LENGTH demo_newlines demo_line_count)
+  math(EXPR session_line "${demo_line_count} + 2")
+  math(EXPR session_line_2 "${demo_line_count} + 3")
+  file(WRITE ${out}/session_workshop.yaml
+    "${demo_text}session:\n  horizon_s: 40\n  late_tolerance_s: 3\n  call_deadline_s: 30\n")
+  file(WRITE ${out}/session_bad_workshop.yaml "${demo_text}session:\n  horizon_s: -5\n  ahead_tolerance_s: fast\n")
+  file(WRITE ${out}/session_roll_workshop.yaml "${demo_text}session:\n  horizon_s: 60\n  roll_period_s: 30\n")
+  rail_planner_cli_test(fleet_session_from_file
+    "fleet|--config|${out}/session_workshop.yaml|--requests|${requests}|--quiet" 0
+    "-DEXPECT_STDOUT=^6/6 planned.*\nsession: planning window 40 s \\(to 40 s\\), rolled every 20 s.*\nsession: late tolerance 3 s, ahead tolerance 2 s, call deadline 30 s\n")
+  rail_planner_cli_test(fleet_session_flags_override_the_file
+    "fleet|--config|${out}/session_workshop.yaml|--requests|${requests}|--quiet|--horizon|30|--late-tolerance|1.5|--ahead-tolerance|4|--call-deadline|0.5" 0
+    "-DEXPECT_STDOUT=\nsession: planning window 30 s \\(to 30 s\\), rolled every 15 s.*\nsession: late tolerance 1.5 s, ahead tolerance 4 s, call deadline 0.5 s\n")
+  rail_planner_cli_test(fleet_session_bad_values
+    "fleet|--config|${out}/session_bad_workshop.yaml|--requests|${requests}" 2
+    "-DEXPECT_STDERR=session_bad_workshop.yaml:${session_line}:[0-9]+: session.horizon_s: must be > 0, got -5.*session_bad_workshop.yaml:[0-9]+:[0-9]+: session.ahead_tolerance_s: expected a number, got \"fast\"")
+  rail_planner_cli_test(fleet_session_bad_late_tolerance
+    "fleet|--config|${demo}|--requests|${requests}|--late-tolerance|0" 105
+    "-DEXPECT_STDERR=--late-tolerance")
+  rail_planner_cli_test(plan_session_roll_against_the_command_line
+    "plan|--config|${out}/session_roll_workshop.yaml|--scenario|${PROJECT_SOURCE_DIR}/config/scenarios/fault.yaml|--horizon|20|--out|${out}/plan_roll" 2
+    "-DEXPECT_STDERR=session_roll_workshop.yaml:${session_line_2}: session.roll_period_s: must be below horizon_s \\(20\\)")
+  rail_planner_cli_test(plan_session_from_file
+    "plan|--config|${out}/session_workshop.yaml|--scenario|${PROJECT_SOURCE_DIR}/config/scenarios/fault.yaml|--late-tolerance|2.5|--out|${out}/plan_session" 0
+    "-DEXPECT_STDOUT=validator on the final plan: conflict-free.*\nrolling horizon: 40.0 s, rolled [1-9][0-9]* times every 20.0 s\nsession: late tolerance 2.5 s, ahead tolerance 2 s, call deadline 30 s\n")
+
   # plan on a rolling horizon: rolled, still conflict-free.
   rail_planner_cli_test(plan_horizon "plan|--config|${demo}|--scenario|fault|--horizon|30|--out|${out}/plan_fault_horizon" 0
     "-DEXPECT_STDOUT=conflicts: before 3, after 0\nvalidator on the final plan: conflict-free.*\nrolling horizon: 30.0 s, rolled [1-9][0-9]* times every 15.0 s"

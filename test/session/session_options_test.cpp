@@ -117,6 +117,48 @@ TEST(SessionOptionsTest, AWorkshopsBadSectionNamesTheFileAndKeys) {
   EXPECT_EQ(o.rollPeriod(), 20.0);
 }
 
+TEST(SessionOptionsTest, TheCommandLineOverridesTheFile) {
+  track::WorkshopConfig config = lineWorkshop();
+  config.session.horizon_s = 60.0;
+  config.session.late_tolerance_s = 3.0;
+  config.session.call_deadline_s = 0.5;
+  track::SessionSettings command_line;
+  command_line.horizon_s = 40.0;
+  command_line.late_tolerance_s = 1.0;
+  command_line.ahead_tolerance_s = 5.0;
+  const SessionOptions o = sessionOptions(config, {}, command_line);
+  EXPECT_EQ(o.horizon_s, 40.0);          // both: the command line wins
+  EXPECT_EQ(o.late_tolerance_s, 1.0);
+  EXPECT_EQ(o.ahead_tolerance_s, 5.0);   // only on the command line
+  EXPECT_EQ(o.call_deadline_s, 0.5);     // only in the file
+  EXPECT_EQ(o.planner_time_limit_s, common::kInfiniteTime);  // neither: the default
+}
+
+TEST(SessionOptionsTest, AProblemPointsAtTheFileLineOrTheCommandLine) {
+  track::WorkshopConfig config = lineWorkshop();
+  config.session.roll_period_s = 30.0;  // fine with the file's horizon, not with the command line's
+  config.session.horizon_s = 60.0;
+  config.session.line_of = {{"roll_period_s", 14}, {"horizon_s", 13}};
+  track::SessionSettings command_line;
+  command_line.horizon_s = 20.0;
+  command_line.late_tolerance_s = std::nan("");
+  try {
+    sessionOptions(config, {}, command_line);
+    FAIL() << "no ConfigError";
+  } catch (const common::ConfigError& error) {
+    ASSERT_EQ(error.problems().size(), 2u) << error.what();
+    EXPECT_EQ(error.problems()[0].key_path, "session.roll_period_s");
+    EXPECT_EQ(error.problems()[0].line, 14);
+    EXPECT_NE(error.problems()[0].message.find("must be below horizon_s (20)"), std::string::npos);
+    EXPECT_EQ(error.problems()[1].key_path, "session.late_tolerance_s");
+    EXPECT_EQ(error.problems()[1].line, 0);
+    EXPECT_EQ(error.problems()[1].message, "must be finite and > 0, got nan (set on the command line)");
+    EXPECT_NE(std::string(error.what()).find("workshops/line.yaml:14: session.roll_period_s: "),
+              std::string::npos)
+        << error.what();
+  }
+}
+
 TEST(SessionOptionsTest, ASessionRefusesUnusableOptions) {
   SessionOptions o;
   o.horizon_s = 0.0;

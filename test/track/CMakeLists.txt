@@ -2,4 +2,5 @@ rail_planner_add_test(track_test SOURCES
   track_map_test.cpp
   workshop_loader_test.cpp
   raster_loader_test.cpp
-  moving_ai_loader_test.cpp)
+  moving_ai_loader_test.cpp
+  workshop_session_test.cpp)

@@ -16,7 +16,8 @@ namespace rail_planner::session {
  * How a FleetSession runs its coordinator: the rolling horizon and its roll
  * period, the execution monitor's tolerances, the budget of one call and the
  * planner's limits. From the workshop file's optional `session:` section
- * (sessionOptions()) and the command line (`--horizon`).
+ * (sessionOptions()) and the command line (`--horizon`, `--late-tolerance`,
+ * `--ahead-tolerance`, `--call-deadline`).
  */
 struct SessionOptions {
   /// Rolling-horizon window (CoordinatorOptions::horizon_s), s > 0; +inf: whole plans.
@@ -69,15 +70,21 @@ struct SessionOptions {
 SessionOptions applySettings(const track::SessionSettings& settings, SessionOptions defaults = {});
 
 /**
- * The session options of a workshop: its `session:` section over `defaults`,
- * checked.
+ * The session options of a workshop: `defaults`, then its `session:`
+ * section, then `overrides` (what the command line sets: `--horizon`,
+ * `--late-tolerance`, ...), checked together.
  *
- * @param config the workshop (its file name goes into the errors)
- * @param defaults the options the file does not set
+ * @param config the workshop (its file name and the lines of its
+ *        `session:` keys go into the errors)
+ * @param defaults the options neither the file nor the overrides set
+ * @param overrides values that replace the file's (their line_of is unused)
  * @return the options
  * @throw common::ConfigError naming the file and every key out of range,
- *        e.g. "workshop.yaml: session.horizon_s: must be > 0, got -5"
+ *        e.g. "workshop.yaml:14: session.roll_period_s: must be below
+ *        horizon_s (20), or the window runs out between rolls; got 30"; a
+ *        value from `overrides` has no line and says "(set on the command line)"
  */
-SessionOptions sessionOptions(const track::WorkshopConfig& config, SessionOptions defaults = {});
+SessionOptions sessionOptions(const track::WorkshopConfig& config, SessionOptions defaults = {},
+                              const track::SessionSettings& overrides = {});
 
 }  // namespace rail_planner::session
