@@ -11,6 +11,7 @@
 #include "rail_planner/localization/track_snapper.hpp"
 #include "rail_planner/uwb/monte_carlo.hpp"
 #include "rail_planner/uwb/robust_solver.hpp"
+#include "fixtures/track_fixtures.hpp"
 
 namespace rail_planner::localization {
 namespace {
@@ -19,22 +20,7 @@ using common::StationIndex;
 
 /// Stations on a grid `columns` × `rows`, 10 m apart, joined to their
 /// horizontal and vertical neighbours. Station (c, r) has index r * columns + c.
-track::TrackMap gridTrack(int columns, int rows) {
-  track::TrackMap map;
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < columns; ++c) {
-      map.addStation({100 + r * columns + c, track::StationKind::Junction, {10.0 * c, 10.0 * r}, ""});
-    }
-  }
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < columns; ++c) {
-      const auto s = static_cast<StationIndex>(r * columns + c);
-      if (c + 1 < columns) map.addSegment(s, s + 1);
-      if (r + 1 < rows) map.addSegment(s, static_cast<StationIndex>(s + columns));
-    }
-  }
-  return map;
-}
+track::TrackMap gridTrack(int columns, int rows) { return test::gridMap(columns, rows, 10.0, 100); }
 
 StationIndex at(int c, int r) { return static_cast<StationIndex>(r * 4 + c); }
 

@@ -34,7 +34,7 @@ TEST(FleetPlannerTest, RandomFleetsOnRandomTracksAreConflictFree) {
   for (std::uint32_t seed = 1; seed <= 12; ++seed) {
     for (const int max_per_segment : {1, 4}) {
       const auto kinematics = railKinematics(max_per_segment);
-      const auto map = test::randomTrack(seed, 8, 10, seed % 3 == 0 ? 0.1 : 0.5);
+      const auto map = rail_planner::test::randomLatticeTrack(seed, 8, 10, seed % 3 == 0 ? 0.1 : 0.5);
       const TimeWindowPlanner::Configuration config(map, kinematics);
       FleetPlanner planner(config);
       std::mt19937 random(seed * 7 + static_cast<std::uint32_t>(max_per_segment));
@@ -181,10 +181,9 @@ TEST(FleetPlannerTest, PlansInPriorityOrderAndTheHigherPriorityKeepsItsRoute) {
 
 // A line 0 — 1 — ... — 6 (1 m apart).
 track::TrackMap line(int n) {
-  track::TrackMap map;
-  for (int i = 0; i < n; ++i) addStation(map, i + 1, 1.0 * i, 0.0);
-  for (int i = 0; i + 1 < n; ++i) map.addSegment(static_cast<StationIndex>(i), static_cast<StationIndex>(i + 1));
-  return map;
+  std::vector<double> xs;
+  for (int i = 0; i < n; ++i) xs.push_back(1.0 * i);
+  return rail_planner::test::lineMap(xs);
 }
 
 TEST(FleetPlannerTest, AGoalHolderIsPlannedFirst) {
@@ -303,7 +302,7 @@ TEST(FleetPlannerTest, RestartsMoveAFailedRobotEarlier) {
 }
 
 TEST(FleetPlannerTest, PlansAroundAnInitialTableAndItsClosures) {
-  const auto map = test::randomTrack(4, 6, 6, 0.8);
+  const auto map = rail_planner::test::randomLatticeTrack(4, 6, 6, 0.8);
   const auto kinematics = railKinematics();
   const TimeWindowPlanner::Configuration config(map, kinematics);
   FleetPlanner planner(config);

@@ -1,6 +1,7 @@
 #pragma once
 
-// Hand-built and random track maps for the planner tests, and the shared
+// Hand-built track maps for the planner tests (the random ones are in
+// fixtures/track_fixtures.hpp), and the shared
 // conflict-free invariant (validation::validate, the independent checker).
 
 #include <gtest/gtest.h>
@@ -17,70 +18,17 @@
 #include "rail_planner/track/kinematics.hpp"
 #include "rail_planner/track/track_map.hpp"
 #include "rail_planner/validation/validator.hpp"
+#include "fixtures/track_fixtures.hpp"
 
 namespace rail_planner::planning::test {
 
 /// Rail kinematics close to a fab's: 1 m/s straight, 0.5 m/s turning, 0.5 m zones, 0.4 m robots.
 inline track::Kinematics railKinematics(int max_per_segment = 4) {
-  track::Kinematics k;
-  k.straight_speed_mps = 1.0;
-  k.turn_speed_mps = 0.5;
-  k.station_zone_m = 0.5;
-  k.robot_length_m = 0.4;
-  k.max_robots_per_segment = max_per_segment;
-  k.turn_angle_deg = 30.0;
-  return k;
+  return rail_planner::test::kinematics(1.0, 0.5, 0.5, 0.4, max_per_segment);
 }
 
 inline void addStation(track::TrackMap& map, common::StationId id, double x, double y) {
   map.addStation({id, track::StationKind::Junction, {x, y}, ""});
-}
-
-/**
- * A random connected track: a rows × cols lattice with 2 m spacing, jittered
- * positions (so turn angles vary), a random spanning tree plus extra edges
- * with probability `extra`, and some random segment lengths above the
- * geometric distance (curved rail).
- */
-inline track::TrackMap randomTrack(std::uint32_t seed, int rows, int cols, double extra) {
-  std::mt19937 random(seed);
-  std::uniform_real_distribution<double> jitter(-0.4, 0.4);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  track::TrackMap map;
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c) {
-      addStation(map, r * cols + c + 1, 2.0 * c + jitter(random), 2.0 * r + jitter(random));
-    }
-  }
-  struct Edge { int a, b; };
-  std::vector<Edge> edges;
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c) {
-      if (c + 1 < cols) edges.push_back({r * cols + c, r * cols + c + 1});
-      if (r + 1 < rows) edges.push_back({r * cols + c, (r + 1) * cols + c});
-    }
-  }
-  std::shuffle(edges.begin(), edges.end(), random);
-  std::vector<int> parent(static_cast<std::size_t>(rows * cols));
-  std::iota(parent.begin(), parent.end(), 0);
-  const auto find = [&](int x) {
-    while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
-    return x;
-  };
-  for (const Edge& edge : edges) {
-    const int ra = find(edge.a);
-    const int rb = find(edge.b);
-    const bool tree = ra != rb;
-    if (tree) parent[static_cast<std::size_t>(ra)] = rb;
-    if (tree || unit(random) < extra) {
-      const auto a = static_cast<common::StationIndex>(edge.a);
-      const auto b = static_cast<common::StationIndex>(edge.b);
-      const double straight = (map.station(a).position_m - map.station(b).position_m).norm();
-      const double length = unit(random) < 0.2 ? straight * (1.0 + unit(random)) : straight;
-      map.addSegment(a, b, length);
-    }
-  }
-  return map;
 }
 
 /// Distinct random stations.

@@ -44,7 +44,7 @@ INSTANTIATE_TEST_SUITE_P(BothBounds, HeuristicTest,
 TEST_P(HeuristicTest, AloneItsTimeEqualsClassicDijkstraOnRandomTracks) {
   const auto kinematics = railKinematics();
   for (std::uint32_t seed = 1; seed <= 6; ++seed) {
-    const auto map = test::randomTrack(seed, 9, 11, 0.35);
+    const auto map = rail_planner::test::randomLatticeTrack(seed, 9, 11, 0.35);
     const TimeWindowPlanner::Configuration config(map, kinematics, {}, GetParam());
     TimeWindowPlanner planner(config);
     const routing::ClassicDijkstra classic(map, kinematics);
@@ -84,7 +84,7 @@ TEST(TimeWindowPlannerTest, ItsGoalBoundsAreTheRoutingGoalDistanceTables) {
           if (i + 6 < 30 && i % 4 != 1) map.addSegment(i, i + 6);
         }
       } else {
-        map = test::randomTrack(8, 6, 7, 0.4);
+        map = rail_planner::test::randomLatticeTrack(8, 6, 7, 0.4);
       }
       const auto graph = internal::buildSearchGraph(map, model, {});
       internal::GoalBoundCache cache(graph, kinematics.straight_speed_mps, delta, 4);
@@ -131,7 +131,7 @@ double bruteForceFastest(const track::TrackMap& map, const timing::WindowModel& 
 TEST_P(HeuristicTest, AloneItIsNoSlowerThanAnySimplePath) {
   const auto kinematics = railKinematics();
   for (std::uint32_t seed = 11; seed <= 14; ++seed) {
-    const auto map = test::randomTrack(seed, 3, 4, 0.6);
+    const auto map = rail_planner::test::randomLatticeTrack(seed, 3, 4, 0.6);
     const TimeWindowPlanner::Configuration config(map, kinematics, {}, GetParam());
     TimeWindowPlanner planner(config);
     const ReservationTable empty(map, kinematics);
@@ -152,7 +152,7 @@ TEST_P(HeuristicTest, AloneItIsNoSlowerThanAnySimplePath) {
 
 TEST_P(HeuristicTest, LowerBoundsAreAdmissibleAndTheArcBoundIsExactAlone) {
   const auto kinematics = railKinematics();
-  const auto map = test::randomTrack(31, 8, 8, 0.5);
+  const auto map = rail_planner::test::randomLatticeTrack(31, 8, 8, 0.5);
   TimeWindowPlanner planner(TimeWindowPlanner::Configuration(map, kinematics, {}, GetParam()));
   const routing::ClassicDijkstra classic(map, kinematics);
   const ReservationTable empty(map, kinematics);
@@ -174,7 +174,7 @@ TEST_P(HeuristicTest, LowerBoundsAreAdmissibleAndTheArcBoundIsExactAlone) {
 
 TEST(TimeWindowPlannerTest, BothBoundsFindTheSameArrivalsAmongOthers) {
   const auto kinematics = railKinematics();
-  const auto map = test::randomTrack(41, 10, 10, 0.4);
+  const auto map = rail_planner::test::randomLatticeTrack(41, 10, 10, 0.4);
   TimeWindowPlanner stations(TimeWindowPlanner::Configuration(map, kinematics));
   TimeWindowPlanner arcs(TimeWindowPlanner::Configuration(map, kinematics, {},
                                                          TimeWindowPlanner::Heuristic::Arcs));
@@ -199,7 +199,7 @@ TEST(TimeWindowPlannerTest, BothBoundsFindTheSameArrivalsAmongOthers) {
 }
 
 TEST(TimeWindowPlannerTest, StartEqualsGoalParksAtOnce) {
-  const auto map = test::randomTrack(3, 3, 3, 0.0);
+  const auto map = rail_planner::test::randomLatticeTrack(3, 3, 3, 0.0);
   const auto kinematics = railKinematics();
   TimeWindowPlanner planner(TimeWindowPlanner::Configuration(map, kinematics));
   const ReservationTable empty(map, kinematics);
@@ -413,7 +413,7 @@ TEST(TimeWindowPlannerTest, StatusesSayWhyThereIsNoPlan) {
   std::atomic<bool> stop{true};
   TimeWindowPlanner::Options options;
   options.interrupt_flag = &stop;
-  const auto big = test::randomTrack(5, 30, 30, 0.3);
+  const auto big = rail_planner::test::randomLatticeTrack(5, 30, 30, 0.3);
   TimeWindowPlanner big_planner(TimeWindowPlanner::Configuration(big, kinematics));
   const ReservationTable big_table(big, kinematics);
   EXPECT_EQ(big_planner.plan(request(1, 0, 899), big_table, options).status, PlanStatus::Interrupted);

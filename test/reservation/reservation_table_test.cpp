@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "rail_planner/timing/route_timing.hpp"
+#include "fixtures/track_fixtures.hpp"
 
 namespace rail_planner::reservation {
 namespace {
@@ -10,29 +11,10 @@ namespace {
 using common::kInfiniteTime;
 using common::StationIndex;
 
-track::Kinematics kinematics() {
-  track::Kinematics k;
-  k.straight_speed_mps = 1.0;
-  k.turn_speed_mps = 0.5;
-  k.station_zone_m = 0.5;
-  k.robot_length_m = 0.4;
-  k.max_robots_per_segment = 2;
-  k.turn_angle_deg = 30.0;
-  return k;
-}
+track::Kinematics kinematics() { return test::kinematics(1.0, 0.5, 0.5, 0.4, 2); }
 
 // 0 —1m— 1 —10m— 2 —1m— 3   (segment 1-2 holds two robots per direction)
-track::TrackMap lineMap() {
-  track::TrackMap map;
-  map.addStation({1, track::StationKind::Junction, {0, 0}, ""});
-  map.addStation({2, track::StationKind::Junction, {1, 0}, ""});
-  map.addStation({3, track::StationKind::Junction, {11, 0}, ""});
-  map.addStation({4, track::StationKind::Junction, {12, 0}, ""});
-  map.addSegment(0, 1);
-  map.addSegment(1, 2);
-  map.addSegment(2, 3);
-  return map;
-}
+track::TrackMap lineMap() { return test::lineMap({0, 1, 11, 12}); }
 
 timing::Itinerary itineraryOf(common::RobotId robot, const std::vector<timing::Visit>& visits) {
   timing::Itinerary itinerary;

@@ -63,7 +63,7 @@ TEST(ClassicDijkstraTest, ShortestByLengthMatchesBruteForceOnRandomGraphs) {
   int unreachable_pairs = 0;
   for (int trial = 0; trial < 200; ++trial) {
     const track::Kinematics kinematics = randomKinematics(rng);
-    const track::TrackMap map = test::randomTrack(rng, size(rng), kinematics, trial % 5 == 0);
+    const track::TrackMap map = test::randomTreeTrack(rng, size(rng), kinematics, trial % 5 == 0);
     const ClassicDijkstra dijkstra(map, kinematics);
     for (StationIndex from = 0; from < map.stationCount(); ++from) {
       for (StationIndex to = 0; to < map.stationCount(); ++to) {
@@ -100,7 +100,7 @@ TEST(ClassicDijkstraTest, FastestMatchesBruteForceTravelTimeOnRandomGraphs) {
   int faster_than_shortest = 0;
   for (int trial = 0; trial < 200; ++trial) {
     const track::Kinematics kinematics = randomKinematics(rng);
-    const track::TrackMap map = test::randomTrack(rng, size(rng), kinematics, trial % 5 == 0);
+    const track::TrackMap map = test::randomTreeTrack(rng, size(rng), kinematics, trial % 5 == 0);
     const ClassicDijkstra dijkstra(map, kinematics);
     const timing::WindowModel& model = dijkstra.windowModel();
     for (StationIndex from = 0; from < map.stationCount(); ++from) {
@@ -141,7 +141,7 @@ TEST(ClassicDijkstraTest, ShortestByWeightsMatchesBruteForceWithOccupancyWeights
   std::uniform_int_distribution<int> size(6, 9);
   for (int trial = 0; trial < 200; ++trial) {
     const track::Kinematics kinematics;
-    const track::TrackMap map = test::randomTrack(rng, size(rng), kinematics, trial % 5 == 0);
+    const track::TrackMap map = test::randomTreeTrack(rng, size(rng), kinematics, trial % 5 == 0);
     const ClassicDijkstra dijkstra(map, kinematics);
     // Occupancy from the plain shortest routes of a few random pairs (ERRATA 2).
     std::uniform_int_distribution<StationIndex> pick(0, map.stationCount() - 1);

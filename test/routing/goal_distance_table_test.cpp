@@ -23,7 +23,7 @@ TEST(GoalDistanceTableTest, IsALowerBoundOnTheFastestTimeFromEveryStation) {
   for (int trial = 0; trial < 200; ++trial) {
     track::Kinematics kinematics;
     kinematics.turn_speed_mps = turn_speed(rng);
-    const track::TrackMap map = test::randomTrack(rng, size(rng), kinematics, trial % 5 == 0);
+    const track::TrackMap map = test::randomTreeTrack(rng, size(rng), kinematics, trial % 5 == 0);
     const ClassicDijkstra dijkstra(map, kinematics);
     GoalDistanceBuilder builder(map, kinematics);
     GoalDistanceTable table;
@@ -111,7 +111,7 @@ TEST(GoalDistanceTableTest, RejectsBadInput) {
 TEST(GoalDistanceCacheTest, ReusesTablesAndEvictsTheLeastRecentlyUsed) {
   std::mt19937 rng(12);
   const track::Kinematics kinematics;
-  const track::TrackMap map = test::randomTrack(rng, 9, kinematics, false);
+  const track::TrackMap map = test::randomTreeTrack(rng, 9, kinematics, false);
   GoalDistanceBuilder builder(map, kinematics);
   GoalDistanceCache cache(map, kinematics, 2);
   EXPECT_EQ(cache.capacity(), 2u);
@@ -148,7 +148,7 @@ TEST(GoalDistanceCacheTest, ReusesTablesAndEvictsTheLeastRecentlyUsed) {
 TEST(GoalDistanceCacheTest, RecyclesUnheldStorageOnEviction) {
   std::mt19937 rng(3);
   const track::Kinematics kinematics;
-  const track::TrackMap map = test::randomTrack(rng, 8, kinematics, false);
+  const track::TrackMap map = test::randomTreeTrack(rng, 8, kinematics, false);
   GoalDistanceBuilder builder(map, kinematics);
   GoalDistanceCache cache(map, kinematics, 1);
   const GoalDistanceTable* first = cache.get(0).get();  // not held

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "rail_planner/routing/classic_dijkstra.hpp"
+#include "fixtures/track_fixtures.hpp"
 
 namespace rail_planner::routing {
 namespace {
@@ -11,21 +12,11 @@ using common::StationIndex;
 
 /// 0 - 1 - 2 - 3 on a line, 2 m segments, and 4 hanging off 1 (3 m).
 track::TrackMap lineMap() {
-  track::TrackMap map;
-  const double xs[] = {0.0, 2.0, 4.0, 6.0};
-  for (int i = 0; i < 4; ++i) {
-    track::Station station;
-    station.id = i + 1;
-    station.position_m = common::Point2(xs[i], 0.0);
-    map.addStation(station);
-  }
+  track::TrackMap map = test::lineMap({0.0, 2.0, 4.0, 6.0});
   track::Station spur;
   spur.id = 5;
   spur.position_m = common::Point2(2.0, 3.0);
   map.addStation(spur);
-  map.addSegment(0, 1);
-  map.addSegment(1, 2);
-  map.addSegment(2, 3);
   map.addSegment(1, 4);
   return map;
 }

@@ -1,7 +1,7 @@
 #pragma once
 
-// Seeded random small tracks and brute-force route enumeration for the
-// routing tests.
+// Brute-force route enumeration for the routing tests (their seeded random
+// tracks: fixtures/track_fixtures.hpp, randomTreeTrack).
 
 #include <algorithm>
 #include <functional>
@@ -15,49 +15,9 @@
 #include "rail_planner/timing/route_timing.hpp"
 #include "rail_planner/track/kinematics.hpp"
 #include "rail_planner/track/track_map.hpp"
+#include "fixtures/track_fixtures.hpp"
 
 namespace rail_planner::test {
-
-/// A random track: n stations at random positions, a random spanning forest
-/// (one tree, or two when `split`), a few extra segments, lengths drawn
-/// independently of the positions in [L_a + L_n, L_a + L_n + 4].
-inline track::TrackMap randomTrack(std::mt19937& rng, int n, const track::Kinematics& kinematics,
-                                   bool split) {
-  std::uniform_real_distribution<double> coordinate(0.0, 10.0);
-  std::uniform_real_distribution<double> extra_length(0.0, 4.0);
-  track::TrackMap map;
-  for (int i = 0; i < n; ++i) {
-    track::Station station;
-    station.id = 100 + i;
-    station.position_m = common::Point2(coordinate(rng), coordinate(rng));
-    map.addStation(station);
-  }
-  const double minimum = kinematics.minimumSegmentLength();
-  const int first_of_second = split ? n / 2 : n;  // stations >= this form a second component
-  const auto same_component = [&](int a, int b) {
-    return (a < first_of_second) == (b < first_of_second);
-  };
-  for (int i = 1; i < n; ++i) {
-    if (i == first_of_second) continue;  // root of the second tree
-    const int lo = i < first_of_second ? 0 : first_of_second;
-    std::uniform_int_distribution<int> parent(lo, i - 1);
-    map.addSegment(static_cast<common::StationIndex>(i),
-                   static_cast<common::StationIndex>(parent(rng)), minimum + extra_length(rng));
-  }
-  std::uniform_int_distribution<int> pick(0, n - 1);
-  std::uniform_int_distribution<int> extras(0, n / 2 + 1);
-  const int extra = extras(rng);
-  for (int k = 0; k < extra; ++k) {
-    const int a = pick(rng);
-    const int b = pick(rng);
-    if (a == b || !same_component(a, b)) continue;
-    const auto sa = static_cast<common::StationIndex>(a);
-    const auto sb = static_cast<common::StationIndex>(b);
-    if (map.findSegment(sa, sb)) continue;
-    map.addSegment(sa, sb, minimum + extra_length(rng));
-  }
-  return map;
-}
 
 /// Calls visit(route) for every simple path from `from` to `to`.
 inline void forEachSimplePath(const track::TrackMap& map, common::StationIndex from,

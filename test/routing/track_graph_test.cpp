@@ -15,7 +15,7 @@ TEST(TrackGraphTest, ArcsFollowTheMapNeighboursInOrder) {
   std::mt19937 rng(7);
   const track::Kinematics kinematics;
   for (int trial = 0; trial < 20; ++trial) {
-    const track::TrackMap map = test::randomTrack(rng, 8, kinematics, trial % 3 == 0);
+    const track::TrackMap map = test::randomTreeTrack(rng, 8, kinematics, trial % 3 == 0);
     const TrackGraph graph(map);
     ASSERT_EQ(graph.stationCount(), map.stationCount());
     ASSERT_EQ(graph.arcCount(), 2 * map.segmentCount());

@@ -1,4 +1,5 @@
 #include "rail_planner/timing/route_timing.hpp"
+#include "fixtures/track_fixtures.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,27 +10,14 @@ namespace {
 
 using common::kInfiniteTime;
 
-track::Kinematics demoKinematics() {
-  track::Kinematics k;
-  k.straight_speed_mps = 1.0;
-  k.turn_speed_mps = 0.5;
-  k.station_zone_m = 2.0;
-  k.robot_length_m = 1.0;
-  k.turn_angle_deg = 30.0;
-  return k;
-}
+track::Kinematics demoKinematics() { return test::kinematics(1.0, 0.5, 2.0, 1.0); }
 
 // 0 —5m— 1 —5m— 2
 //               |5m
 //               3
 track::TrackMap makeMap() {
-  track::TrackMap map;
-  map.addStation({10, track::StationKind::MaterialStation, {0, 0}, ""});
-  map.addStation({11, track::StationKind::Junction, {5, 0}, ""});
-  map.addStation({12, track::StationKind::Junction, {10, 0}, ""});
+  track::TrackMap map = test::lineMap({0, 5, 10}, 10, "M");
   map.addStation({13, track::StationKind::Workstation, {10, 5}, ""});
-  map.addSegment(0, 1);
-  map.addSegment(1, 2);
   map.addSegment(2, 3);
   return map;
 }

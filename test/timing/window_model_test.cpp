@@ -1,4 +1,5 @@
 #include "rail_planner/timing/window_model.hpp"
+#include "fixtures/track_fixtures.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,14 +9,7 @@ namespace rail_planner::timing {
 namespace {
 
 // L_a = 1 m, L_n = 2 m, v_s = 1 m/s, v_g = 0.5 m/s: each Table 1 row by hand.
-track::Kinematics demoKinematics() {
-  track::Kinematics k;
-  k.straight_speed_mps = 1.0;
-  k.turn_speed_mps = 0.5;
-  k.station_zone_m = 2.0;
-  k.robot_length_m = 1.0;
-  return k;
-}
+track::Kinematics demoKinematics() { return test::kinematics(1.0, 0.5, 2.0, 1.0); }
 
 TEST(WindowModelTest, DriveOutOfTheInitialSite) {
   EXPECT_DOUBLE_EQ(WindowModel(demoKinematics()).startExit(), 1.5);  // (1 + 2) / 2

@@ -17,6 +17,7 @@
 
 #include "rail_planner/common/config_error.hpp"
 #include "rail_planner/validation/validator.hpp"
+#include "fixtures/track_fixtures.hpp"
 
 namespace rail_planner::io {
 namespace {
@@ -24,15 +25,7 @@ namespace {
 using common::kInfiniteTime;
 
 // 11 —10 m— 12 —10 m— 13
-track::TrackMap lineMap() {
-  track::TrackMap map;
-  map.addStation({11, track::StationKind::MaterialStation, {0, 0}, "M1"});
-  map.addStation({12, track::StationKind::Junction, {10, 0}, ""});
-  map.addStation({13, track::StationKind::Workstation, {20, 0}, "W1"});
-  map.addSegment(0, 1);
-  map.addSegment(1, 2);
-  return map;
-}
+track::TrackMap lineMap() { return test::lineMap({0, 10, 20}, 11, "M.W"); }
 
 PlanDocument samplePlan() {
   PlanDocument plan;

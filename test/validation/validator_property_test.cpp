@@ -12,6 +12,7 @@
 
 #include "rail_planner/timing/route_timing.hpp"
 #include "rail_planner/validation/validator.hpp"
+#include "fixtures/track_fixtures.hpp"
 
 namespace rail_planner::validation {
 namespace {
@@ -21,35 +22,7 @@ using common::StationIndex;
 
 constexpr double kTol = common::kTimeEpsilon;
 
-track::Kinematics kinematics() {
-  track::Kinematics k;
-  k.straight_speed_mps = 1.0;
-  k.turn_speed_mps = 0.5;
-  k.station_zone_m = 1.0;
-  k.robot_length_m = 1.0;
-  k.max_robots_per_segment = 2;
-  k.turn_angle_deg = 30.0;
-  return k;
-}
-
-/// side × side grid, 10 m apart; some segments longer than the distance.
-track::TrackMap grid(int side, std::mt19937& rng) {
-  track::TrackMap map;
-  for (int y = 0; y < side; ++y) {
-    for (int x = 0; x < side; ++x) {
-      map.addStation({y * side + x + 1, track::StationKind::Junction, {10.0 * x, 10.0 * y}, ""});
-    }
-  }
-  std::uniform_real_distribution<double> extra(0.0, 6.0);
-  for (int y = 0; y < side; ++y) {
-    for (int x = 0; x < side; ++x) {
-      const auto s = static_cast<StationIndex>(y * side + x);
-      if (x + 1 < side) map.addSegment(s, s + 1, 10.0 + (rng() % 3 == 0 ? extra(rng) : 0.0));
-      if (y + 1 < side) map.addSegment(s, s + side, 10.0);
-    }
-  }
-  return map;
-}
+track::Kinematics kinematics() { return test::kinematics(1.0, 0.5, 1.0, 1.0, 2); }
 
 struct Fleet {
   std::vector<timing::Itinerary> itineraries;
@@ -191,7 +164,7 @@ Expected fromReport(const track::TrackMap& map, const ValidationReport& report) 
 TEST(ValidatorPropertyTest, RouteTimingOutputIsKinematicallyValid) {
   for (unsigned seed = 1; seed <= 20; ++seed) {
     std::mt19937 rng(seed);
-    const auto map = grid(5, rng);
+    const auto map = test::randomLengthGrid(5, rng);
     // One robot every 1000 s, none parks: nobody meets anybody.
     const auto fleet = randomFleet(map, 25, 0.0, 1000.0, false, rng);
     const auto report = validate(map, kinematics(), fleet.itineraries);
@@ -204,7 +177,7 @@ TEST(ValidatorPropertyTest, SweepsAgreeWithAllPairsBruteForce) {
   std::size_t total = 0;
   for (unsigned seed = 1; seed <= 30; ++seed) {
     std::mt19937 rng(seed);
-    const auto map = grid(4, rng);
+    const auto map = test::randomLengthGrid(4, rng);
     const auto fleet = randomFleet(map, 30, 80.0, 0.0, true, rng);
     const auto report = validate(map, kinematics(), fleet.itineraries);
     EXPECT_EQ(report.count(ViolationKind::Kinematic), 0u) << "seed " << seed;
@@ -226,7 +199,7 @@ TEST(ValidatorPropertyTest, SweepsAgreeWithAllPairsBruteForce) {
 
 TEST(ValidatorPropertyTest, ReportIsSortedByTime) {
   std::mt19937 rng(7);
-  const auto map = grid(4, rng);
+  const auto map = test::randomLengthGrid(4, rng);
   const auto fleet = randomFleet(map, 40, 60.0, 0.0, true, rng);
   const auto report = validate(map, kinematics(), fleet.itineraries);
   ASSERT_FALSE(report.ok());

@@ -2,6 +2,7 @@
 // in ERRATA 4-6: every violation kind is reported with the right robots, place
 // and time, and valid plans report nothing.
 #include "rail_planner/validation/validator.hpp"
+#include "fixtures/track_fixtures.hpp"
 
 #include <gtest/gtest.h>
 
@@ -22,16 +23,7 @@ constexpr double kInf = kInfiniteTime;
 //   t_0 = 1, t_s = 2, t_g = (1 + π/2)/0.5 = 2 + π, t_e = 1,
 //   lag L_a/v_s = 1, L_a/v_g = 2; a 10 m segment takes 8 s between the zones,
 //   a 2 m one 0 s.
-track::Kinematics testKinematics() {
-  track::Kinematics k;
-  k.straight_speed_mps = 1.0;
-  k.turn_speed_mps = 0.5;
-  k.station_zone_m = 1.0;
-  k.robot_length_m = 1.0;
-  k.max_robots_per_segment = 4;
-  k.turn_angle_deg = 30.0;
-  return k;
-}
+track::Kinematics testKinematics() { return test::kinematics(1.0, 0.5, 1.0, 1.0, 4); }
 const double kTurnPass = 2.0 + M_PI;
 
 //                4 (10,2)
@@ -428,16 +420,7 @@ TEST(ValidatorTest, KinematicToleranceIsOneMicrosecond) {
 
 // Unit cells: L_a = 0, L_n = 1, L = 1, v = 1. A pass takes 1, the open-track
 // gap is 0 and occupancies have zero length.
-track::Kinematics mapfKinematics() {
-  track::Kinematics k;
-  k.straight_speed_mps = 1.0;
-  k.turn_speed_mps = 1.0;
-  k.station_zone_m = 1.0;
-  k.robot_length_m = 0.0;
-  k.max_robots_per_segment = 1;
-  k.turn_angle_deg = 30.0;
-  return k;
-}
+track::Kinematics mapfKinematics() { return test::kinematics(1.0, 1.0, 1.0, 0.0, 1); }
 
 // 1 2 3 4   (row y = 0)
 //       5   (row y = 1, below 4)
