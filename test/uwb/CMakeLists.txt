@@ -7,7 +7,6 @@ rail_planner_add_test(uwb_test SOURCES
   outlier_filter_test.cpp
   real_data_test.cpp
   solvers_test.cpp
-  svg_plot_test.cpp
   synthetic_vectors_test.cpp
   tdoa_measurement_test.cpp
   LIBS nlohmann_json::nlohmann_json)

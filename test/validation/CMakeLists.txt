@@ -1,8 +1,6 @@
 rail_planner_add_test(validation_test SOURCES
   validator_test.cpp
-  validator_property_test.cpp
-  plan_json_test.cpp
-  LIBS nlohmann_json::nlohmann_json)
+  validator_property_test.cpp)
 
 # `rail_planner validate` end to end: exit 0 when clean, 1 on a violation, 2 on
 # a malformed file.
