@@ -20,6 +20,7 @@
   <build_depend>cli11</build_depend>
 
   <depend condition="$ROS_VERSION == 1">roscpp</depend>
+  <depend condition="$ROS_VERSION == 1">roslib</depend>
   <depend condition="$ROS_VERSION == 1">std_msgs</depend>
   <depend condition="$ROS_VERSION == 1">geometry_msgs</depend>
   <depend condition="$ROS_VERSION == 1">visualization_msgs</depend>

@@ -14,3 +14,22 @@ target_include_directories(rail_planner_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS}
 target_link_libraries(rail_planner_ros PUBLIC rail_planner::adapters ${catkin_LIBRARIES})
 add_dependencies(rail_planner_ros ${PROJECT_NAME}_generate_messages_cpp)
 rail_planner_set_warnings(rail_planner_ros)
+
+# The node: `rosrun rail_planner node` (RosAdapter: callbacks convert, call
+# the session, convert, publish). roslib finds the package's default config.
+find_package(roslib REQUIRED)
+add_library(rail_planner_ros_node STATIC
+  node_parameters.cpp
+  ros_adapter.cpp
+  session_conversions.cpp)
+target_include_directories(rail_planner_ros_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(rail_planner_ros_node SYSTEM PUBLIC ${roslib_INCLUDE_DIRS})
+target_link_libraries(rail_planner_ros_node PUBLIC rail_planner::ros ${roslib_LIBRARIES})
+rail_planner_set_warnings(rail_planner_ros_node)
+
+add_executable(rail_planner_node node_main.cpp)
+target_link_libraries(rail_planner_node PRIVATE rail_planner_ros_node)
+set_target_properties(rail_planner_node PROPERTIES OUTPUT_NAME node
+  RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+rail_planner_set_warnings(rail_planner_node)
+install(TARGETS rail_planner_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

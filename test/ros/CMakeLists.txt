@@ -9,8 +9,9 @@ set_property(DIRECTORY APPEND PROPERTY LABELS ros)
 rail_planner_add_test(ros_test SOURCES
   conversions_test.cpp
   markers_test.cpp
+  session_conversions_test.cpp
   time_conversions_test.cpp
-  LIBS rail_planner::ros)
+  LIBS rail_planner::ros rail_planner_ros_node)
 
 # The devel space: rospack, rosmsg, rossrv and the Python messages work from it.
 add_test(NAME ros_devel_space
@@ -40,3 +41,22 @@ rail_planner_set_warnings(ros_topic_round_trip_test)
 set_tests_properties(_ctest_rail_planner_rostest_test_ros_topic_round_trip.test PROPERTIES
   ENVIRONMENT "ROS_HOME=${CMAKE_BINARY_DIR}/ros_home;ROS_IP=127.0.0.1"
   LABELS "ros;rostest" TIMEOUT 120)
+
+# The node against a real master: C++ test nodes (add_rostest_gtest), each
+# .test file a fresh node. Same environment as the round trip.
+function(rail_planner_node_rostest name test_file)
+  add_rostest_gtest(${name} ${test_file} ${ARGN})
+  set_target_properties(${name} PROPERTIES EXCLUDE_FROM_ALL FALSE)
+  target_link_libraries(${name} rail_planner_ros_node)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/test)
+  target_compile_definitions(${name} PRIVATE
+    TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/config" SHARED_DATA_DIR="${RAIL_PLANNER_SHARED_DATA_DIR}")
+  rail_planner_set_warnings(${name})
+  # RAIL_PLANNER_SHARED_DATA_DIR: .test files find ../shared/data through $(env ...).
+  set_tests_properties(_ctest_rail_planner_rostest_test_ros_${test_file} PROPERTIES
+    ENVIRONMENT "ROS_HOME=${CMAKE_BINARY_DIR}/ros_home;ROS_IP=127.0.0.1;RAIL_PLANNER_SHARED_DATA_DIR=${RAIL_PLANNER_SHARED_DATA_DIR}"
+    LABELS "ros;rostest" TIMEOUT 120)
+endfunction()
+rail_planner_node_rostest(ros_node_tasks_test node_tasks.test node_tasks_test.cpp)
+rail_planner_node_rostest(ros_node_pose_test node_pose.test node_pose_test.cpp)
+rail_planner_node_rostest(ros_node_faults_test node_faults.test node_faults_test.cpp)

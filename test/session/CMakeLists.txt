@@ -5,4 +5,5 @@ rail_planner_add_test(session_test SOURCES
   fleet_session_test.cpp
   session_horizon_test.cpp
   seed_test.cpp
-  scenario_run_test.cpp)
+  scenario_run_test.cpp
+  robot_choice_test.cpp)
