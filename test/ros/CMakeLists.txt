@@ -61,3 +61,4 @@ rail_planner_node_rostest(ros_node_tasks_test node_tasks.test node_tasks_test.cp
 rail_planner_node_rostest(ros_node_pose_test node_pose.test node_pose_test.cpp)
 rail_planner_node_rostest(ros_node_faults_test node_faults.test node_faults_test.cpp)
 rail_planner_node_rostest(ros_node_bad_input_test node_bad_input.test node_bad_input_test.cpp)
+rail_planner_node_rostest(ros_node_rail_pose_test node_rail_pose.test node_rail_pose_test.cpp)

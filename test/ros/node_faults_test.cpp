@@ -8,6 +8,8 @@
 #include <optional>
 #include <set>
 
+#include <visualization_msgs/MarkerArray.h>
+
 #include "node_client.hpp"
 
 namespace rail_planner_ros::test {
@@ -44,9 +46,31 @@ std::optional<Crossing> findCrossing(const std::vector<ReservedPlan>& plans, rp:
   return best;
 }
 
+/// The newest markers of a namespace and id; nullptr when absent.
+const visualization_msgs::Marker* findMarker(const visualization_msgs::MarkerArray& array, const std::string& ns,
+                                             int id) {
+  for (const auto& marker : array.markers) {
+    if (marker.ns == ns && marker.id == id && marker.action == visualization_msgs::Marker::ADD) return &marker;
+  }
+  return nullptr;
+}
+
 TEST(NodeFaultsTest, AFaultGivesNewPathsAroundTheStoppedRobot) {
   NodeClient client(kFleet);
+  ros::NodeHandle node;
+  std::optional<visualization_msgs::MarkerArray> markers;
+  const ros::Subscriber marker_sub = node.subscribe<visualization_msgs::MarkerArray>(
+      kMarkersTopic, 10, [&](const visualization_msgs::MarkerArray::ConstPtr& msg) { markers = *msg; });
   client.connect();
+  ASSERT_TRUE(spinUntil([&] { return markers.has_value(); }, 10.0)) << "no markers (latched)";
+  {
+    const auto* track = findMarker(*markers, "track", 0);
+    ASSERT_NE(track, nullptr);
+    EXPECT_EQ(track->header.frame_id, "map");
+    EXPECT_EQ(track->points.size(), 2 * demoWorkshop().track.segmentCount());
+    EXPECT_EQ(findMarker(*markers, "closed", 1), nullptr) << "nothing closed yet";
+    for (const auto robot : kFleet) EXPECT_NE(findMarker(*markers, "robot/" + std::to_string(robot), 0), nullptr);
+  }
   // Three robots east along the middle aisle (row 12) and the loop: their routes share stations.
   for (const auto& [id, from, to, robot] : std::vector<std::tuple<int, int, int, int>>{
            {1, 579, 665, 2}, {2, 339, 660, 1}, {3, 819, 1145, 3}, {4, 435, 613, 4}}) {
@@ -98,6 +122,20 @@ TEST(NodeFaultsTest, AFaultGivesNewPathsAroundTheStoppedRobot) {
   }
   const auto report = validateWire(client.all());
   EXPECT_TRUE(report.ok()) << report.summary();
+
+  // RViz shows the closed station in red, and the detour.
+  spinUntil([] { return false; }, 0.3);
+  const auto* closed = findMarker(*markers, "closed", 1);
+  ASSERT_NE(closed, nullptr) << "no closed station in the markers";
+  EXPECT_GT(closed->color.r, 0.8F);
+  EXPECT_LT(closed->color.g, 0.2F);
+  const auto& where = demoWorkshop().track.station(crossing->station).position_m;
+  ASSERT_EQ(closed->points.size(), 1u);
+  EXPECT_NEAR(closed->points[0].x, where.x(), 1e-9);
+  EXPECT_NEAR(closed->points[0].y, where.y(), 1e-9);
+  const auto* detour = findMarker(*markers, "reserved_path/" + std::to_string(crossing->b), 0);
+  ASSERT_NE(detour, nullptr);
+  EXPECT_GE(detour->points.size(), 2u);
 
   // Repaired: it drives on.
   const auto cleared = client.clearFault(crossing->a);
