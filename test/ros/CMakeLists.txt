@@ -62,3 +62,10 @@ rail_planner_node_rostest(ros_node_pose_test node_pose.test node_pose_test.cpp)
 rail_planner_node_rostest(ros_node_faults_test node_faults.test node_faults_test.cpp)
 rail_planner_node_rostest(ros_node_bad_input_test node_bad_input.test node_bad_input_test.cpp)
 rail_planner_node_rostest(ros_node_rail_pose_test node_rail_pose.test node_rail_pose_test.cpp)
+
+# The node from the shell: rosrun, rostopic pub / echo, rosservice call,
+# inside a network namespace of its own (test/netns_run.sh).
+add_test(NAME ros_node_smoke
+  COMMAND ${PROJECT_SOURCE_DIR}/test/netns_run.sh --timeout 100 --
+          ${CMAKE_CURRENT_SOURCE_DIR}/node_smoke_test.sh ${CATKIN_DEVEL_PREFIX})
+set_tests_properties(ros_node_smoke PROPERTIES LABELS "ros;netns" TIMEOUT 120)

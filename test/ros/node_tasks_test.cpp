@@ -1,6 +1,7 @@
 // rostest: the node on a real master. Tasks in (the service and the topic),
 // a reserved path per robot out; the validator finds what came over the
 // wire conflict-free; a task that names no robot goes to the nearest idle one.
+// The node is started by launch/rail_planner.launch.
 #include <gtest/gtest.h>
 
 #include "node_client.hpp"
@@ -13,6 +14,13 @@ const std::vector<rp::common::RobotId> kFleet{1, 2, 3, 4, 5, 6};
 TEST(NodeTasksTest, TasksInAReservedPathPerRobotOutConflictFree) {
   NodeClient client(kFleet);
   client.connect();
+  // launch/rail_planner.launch loaded the parameters.
+  std::string frame;
+  double horizon = 0.0;
+  EXPECT_TRUE(ros::param::get("/rail_planner/frame_id", frame));
+  EXPECT_EQ(frame, "map");
+  EXPECT_TRUE(ros::param::get("/rail_planner/horizon_s", horizon));
+  EXPECT_EQ(horizon, 60.0);
   for (const auto robot : kFleet) {  // parked at home: plan 0, one open-ended visit
     ASSERT_EQ(client.paths(robot).size(), 1u);
     EXPECT_EQ(client.paths(robot)[0].plan_id, 0u);
