@@ -18,6 +18,7 @@ NodeParameters readParameters(const ros::NodeHandle& private_node) {
   private_node.param<std::string>("anchors_file", p.anchors_file, "");
   if (private_node.getParam("tag_height_m", value)) p.tag_height_m = value;
   private_node.param("dispatch_period_s", p.dispatch_period_s, p.dispatch_period_s);
+  private_node.param("markers_period_s", p.markers_period_s, p.markers_period_s);
   return p;
 }
 
@@ -37,10 +38,14 @@ NodeSetup buildSession(const NodeParameters& parameters, double ros_now_s) {
   if (!(parameters.dispatch_period_s > 0.0) || !std::isfinite(parameters.dispatch_period_s)) {
     throw std::invalid_argument("~dispatch_period_s must be > 0, got " + std::to_string(parameters.dispatch_period_s));
   }
+  if (!(parameters.markers_period_s > 0.0) || !std::isfinite(parameters.markers_period_s)) {
+    throw std::invalid_argument("~markers_period_s must be > 0, got " + std::to_string(parameters.markers_period_s));
+  }
   if (parameters.frame_id.empty()) throw std::invalid_argument("~frame_id must not be empty");
   AdapterSettings settings;
   settings.frame_id = parameters.frame_id;
   settings.dispatch_period_s = parameters.dispatch_period_s;
+  settings.markers_period_s = parameters.markers_period_s;
   if (!parameters.anchors_file.empty()) settings.anchors = rp::uwb::loadAnchorsCsv(parameters.anchors_file);
   if (parameters.tag_height_m) {
     if (!std::isfinite(*parameters.tag_height_m)) throw std::invalid_argument("~tag_height_m must be finite");

@@ -24,6 +24,8 @@ struct NodeParameters {
   std::optional<double> tag_height_m;
   /// How often a robot parked at its pickup is sent on with its load, s (> 0).
   double dispatch_period_s = 0.5;
+  /// At most one markers array per this period, s (> 0).
+  double markers_period_s = 0.5;
 };
 
 /// The horizon when neither the parameter nor the workshop sets one, s.

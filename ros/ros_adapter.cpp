@@ -57,6 +57,9 @@ RosAdapter::RosAdapter(ros::NodeHandle node, rp::session::FleetSession session, 
     roll_timer_ = node_.createTimer(ros::Duration(roll_period), &RosAdapter::onRollTimer, this);
   }
   dispatch_timer_ = node_.createTimer(ros::Duration(settings_.dispatch_period_s), &RosAdapter::onDispatchTimer, this);
+  markers_timer_ =
+      node_.createWallTimer(ros::WallDuration(settings_.markers_period_s), &RosAdapter::onMarkersTimer, this);
+  publishMarkers();
   ROS_INFO("rail_planner: %zu robots on %s (%zu stations), horizon %.1f s, frame %s, %s", fleet->size(),
            session_.config().name.c_str(), session_.map().stationCount(), session_.options().horizon_s,
            settings_.frame_id.c_str(), settings_.anchors ? "UWB anchors loaded" : "no UWB anchors");
@@ -69,7 +72,12 @@ Time RosAdapter::now() const { return std::max(toPlanTime(ros::Time::now(), epoc
 std::string RosAdapter::outcome(const SessionResult& result, const std::string& what) {
   if (result.applied()) return "";
   std::string why = what + ": " + rp::session::toString(result.status) + ": " + result.message;
-  ROS_WARN("%s", why.c_str());
+  if (result.status == rp::session::SessionStatus::OutOfOrder) {
+    // Reports stamped just before an event the node took at ROS now: expected now and then.
+    ROS_WARN_THROTTLE(1.0, "%s", why.c_str());
+  } else {
+    ROS_WARN("%s", why.c_str());
+  }
   return why;
 }
 
@@ -269,6 +277,12 @@ void RosAdapter::publishPlans() {
   } else {
     ROS_ERROR("reserved_paths cannot be sent: %s", msg.error().c_str());
   }
+  markers_due_ = true;  // drawn by the markers timer: the whole track is too much for every event
+}
+
+void RosAdapter::onMarkersTimer(const ros::WallTimerEvent&) {
+  if (!markers_due_) return;
+  markers_due_ = false;
   publishMarkers();
 }
 

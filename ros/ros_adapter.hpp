@@ -27,6 +27,8 @@ namespace rail_planner_ros {
 struct AdapterSettings {
   std::string frame_id = "map";
   double dispatch_period_s = 0.5;
+  /// At most one markers array per this period (after a change), s.
+  double markers_period_s = 0.5;
   /// The anchors of uwb/tdoa; nullopt: cycles are refused (with a warning).
   std::optional<rail_planner::uwb::AnchorTable> anchors;
   /// How cycles are solved (the robust solver; known height).
@@ -43,7 +45,7 @@ struct AdapterSettings {
  * Publishes each robot's reservation on robots/<id>/reserved_path (latched,
  * when it changes: plan_id + 1), all of them on reserved_paths (latched,
  * after every change and roll), the UWB pose on robots/<id>/pose and the
- * picture on markers (latched). A timer rolls the horizon every roll period
+ * picture on markers (latched; at most every markers_period_s). A timer rolls the horizon every roll period
  * of the session (horizon_s / 2); another starts the loaded legs of robots
  * that reached their pickup. Single-threaded: run it with ros::spin().
  */
@@ -72,6 +74,7 @@ class RosAdapter {
   bool onClearFault(rail_planner::ClearFault::Request& request, rail_planner::ClearFault::Response& response);
   void onRollTimer(const ros::TimerEvent& event);
   void onDispatchTimer(const ros::TimerEvent& event);
+  void onMarkersTimer(const ros::WallTimerEvent& event);
 
   /// A task from the topic or the service: "" when it was planned, else why not.
   std::string addTask(const rail_planner::DeliveryTask& msg, rail_planner::common::RobotId* robot);
@@ -103,6 +106,8 @@ class RosAdapter {
   std::map<rail_planner::common::RobotId, ros::Publisher> pose_publishers_;
   ros::Timer roll_timer_;
   ros::Timer dispatch_timer_;
+  ros::WallTimer markers_timer_;
+  bool markers_due_ = false;
 
   /// The last reservation published per robot.
   std::map<rail_planner::common::RobotId, rail_planner_adapters::ReservedPlan> published_;

@@ -124,7 +124,7 @@ TEST(NodeFaultsTest, AFaultGivesNewPathsAroundTheStoppedRobot) {
   EXPECT_TRUE(report.ok()) << report.summary();
 
   // RViz shows the closed station in red, and the detour.
-  spinUntil([] { return false; }, 0.3);
+  spinUntil([&] { return findMarker(*markers, "closed", 1) != nullptr; }, 5.0);
   const auto* closed = findMarker(*markers, "closed", 1);
   ASSERT_NE(closed, nullptr) << "no closed station in the markers";
   EXPECT_GT(closed->color.r, 0.8F);
