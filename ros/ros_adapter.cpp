@@ -163,7 +163,7 @@ void RosAdapter::onStatus(const rail_planner::RobotStatus::ConstPtr& msg) {
     case RobotCondition::Ok: {
       if (where.kind == Kind::Unknown) {
         if (report->condition == RobotCondition::Late) {
-          ROS_WARN("%s: a late report needs a delay_s or a position", what.c_str());
+          ROS_WARN("%s: a late report needs a position (AT_STATION or ON_SEGMENT)", what.c_str());
         }
         return;  // a heartbeat
       }

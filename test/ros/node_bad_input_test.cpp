@@ -184,7 +184,7 @@ TEST(NodeBadInputTest, EveryMalformedInputIsWarnedAboutAndChangesNothing) {
   bad_reports.push_back({msg, "out_of_order"});
   msg = status(5, rail_planner::RobotStatus::LATE);
   msg.location = rail_planner::RobotStatus::LOCATION_UNKNOWN;
-  bad_reports.push_back({msg, "late report needs a delay_s or a position"});
+  bad_reports.push_back({msg, "a late report needs a position"});
   msg = status(4, rail_planner::RobotStatus::CLEARED);  // not faulted
   bad_reports.push_back({msg, "cleared of robot 4"});
   for (const auto& [report, why] : bad_reports) {
