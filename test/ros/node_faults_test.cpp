@@ -82,8 +82,9 @@ TEST(NodeFaultsTest, AFaultGivesNewPathsAroundTheStoppedRobot) {
   spinUntil([] { return false; }, 0.5);  // let every latched update in
   const double epoch = client.epoch();
   const double now = (ros::Time::now().toSec() - epoch);
-  const auto crossing = findCrossing(client.all(), now + 2.0, now + 40.0);
-  ASSERT_TRUE(crossing) << "no two robots share a station within 40 s: pick other tasks";
+  // Before the first roll (at 30 s), so that the fault is the newest event whatever the timing.
+  const auto crossing = findCrossing(client.all(), now + 2.0, std::min(now + 20.0, 28.0));
+  ASSERT_TRUE(crossing) << "no two robots share a station before 28 s: pick other tasks";
   std::cout << "robot " << crossing->a << " breaks down at station "
             << demoWorkshop().track.station(crossing->station).id << " at " << crossing->t << " s; robot "
             << crossing->b << " was to pass it later\n";
