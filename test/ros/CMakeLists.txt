@@ -9,6 +9,7 @@ set_property(DIRECTORY APPEND PROPERTY LABELS ros)
 rail_planner_add_test(ros_test SOURCES
   conversions_test.cpp
   markers_test.cpp
+  node_parameters_test.cpp
   session_conversions_test.cpp
   time_conversions_test.cpp
   LIBS rail_planner::ros rail_planner_ros_node)

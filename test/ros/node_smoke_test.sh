@@ -70,4 +70,12 @@ grep -q "ok: False" <<<"$reply" || fail "a bad task was accepted: $reply"
 grep -q "from_station 77 is not a station" <<<"$reply" || fail "the error does not name the problem: $reply"
 kill -0 "$node_pid" 2>/dev/null || fail "the node died"
 grep -q "WARN.*from_station 77" "$work/node.log" || fail "no warning in the node's log"
+
+# A workshop file that does not exist: the node says so and exits non-zero.
+set +e
+timeout 20 rosrun rail_planner node __name:=bad_node _config_file:=/nonexistent/workshop.yaml >"$work/bad.log" 2>&1
+status=$?
+set -e
+[ "$status" -ne 0 ] && [ "$status" -ne 124 ] || fail "a node on a missing workshop file did not fail (status $status)"
+grep -q "/nonexistent/workshop.yaml" "$work/bad.log" || fail "the failure does not name the file: $(cat "$work/bad.log")"
 echo "node_smoke_test: ok"
