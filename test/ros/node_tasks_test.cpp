@@ -1,6 +1,7 @@
 // rostest: the node on a real master. Tasks in (the service and the topic),
 // a reserved path per robot out; the validator finds what came over the
-// wire conflict-free; a task that names no robot goes to the nearest idle one.
+// wire conflict-free; a task that names no robot goes to the nearest idle one;
+// a robot away from the pickup drives there, then the loaded leg.
 // The node is started by launch/rail_planner.launch.
 #include <gtest/gtest.h>
 
@@ -77,6 +78,26 @@ TEST(NodeTasksTest, TasksInAReservedPathPerRobotOutConflictFree) {
     EXPECT_EQ(plan.plan_id, mine.plan_id) << "robot " << plan.itinerary.robot;
   }
   const auto report = validateWire(plans);
+  EXPECT_TRUE(report.ok()) << report.summary();
+}
+
+TEST(NodeTasksTest, ARobotAwayFromThePickupDrivesThereThenTheLoadedLeg) {
+  NodeClient client(kFleet);
+  client.connect();
+  // Robot 2 left M2 = 579 in the test before; robot 5 (at 675, two cells south) picks up there.
+  const auto before = client.paths(5).size();
+  const auto reply = client.addTask(task(5, 579, 599, 5));
+  ASSERT_TRUE(reply.ok) << reply.error;
+  ASSERT_TRUE(spinUntil([&] { return client.paths(5).size() > before; }, 30.0));
+  EXPECT_EQ(client.paths(5).back().visits.back().station, 579) << "first to the pickup";
+  ASSERT_TRUE(spinUntil([&] { return client.paths(5).back().visits.back().station == 599; }, 60.0))
+      << "the loaded leg did not start";
+  const auto& path = client.paths(5).back();
+  bool passes_pickup = false;
+  for (const auto& visit : path.visits) passes_pickup = passes_pickup || visit.station == 579;
+  EXPECT_TRUE(passes_pickup);
+  spinUntil([] { return false; }, 0.5);
+  const auto report = validateWire(client.all());
   EXPECT_TRUE(report.ok()) << report.summary();
 }
 
