@@ -30,13 +30,18 @@ depots:
   - {station: 339, stocks: [wafer_lot, reticle]}      # M1
   - {station: 579, stocks: [wafer_lot, chemicals]}    # M2
   - {station: 819, stocks: [reticle, chemicals]}      # M3
+# Homes: a robot parks at its home for good after its last delivery, holding
+# that station. Parked on a depot it would keep the others from loading there;
+# parked on the depot line it would wall M3 in (its only ways in pass 675 and
+# 915). So every robot goes home to the middle of a cross-aisle (five in the
+# upper half, one in the lower), where a parked robot blocks no one's only way.
 robots:
-  - {robot: 1, payload_kg: 40}
-  - {robot: 2, payload_kg: 40}
-  - {robot: 3, payload_kg: 40}
-  - {robot: 4, payload_kg: 25}
-  - {robot: 5, payload_kg: 25}
-  - {robot: 6, payload_kg: 25}
+  - {robot: 1, payload_kg: 40, home: 348}
+  - {robot: 2, payload_kg: 40, home: 355}
+  - {robot: 3, payload_kg: 40, home: 362}
+  - {robot: 4, payload_kg: 25, home: 369}
+  - {robot: 5, payload_kg: 25, home: 376}
+  - {robot: 6, payload_kg: 25, home: 832}
 dwell: {load_s: 20.0, unload_s: 15.0}
 notifications:
   - {id: 1, workstation: 57, material: wafer_lot, quantity: 4, release_s: 0}
