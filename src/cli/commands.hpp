@@ -32,4 +32,7 @@ void registerMapfCommands(CLI::App& app);
 /// `fleet --config FILE --requests FILE --out plan.json` (src/cli/fleet_command.cpp)
 void registerFleetCommands(CLI::App& app);
 
+/// `dispatch --config FILE --tasks FILE` (src/cli/dispatch_command.cpp)
+void registerDispatchCommand(CLI::App& app);
+
 }  // namespace rail_planner::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   rail_planner::cli::registerMapCommands(app);
   rail_planner::cli::registerMapfCommands(app);
   rail_planner::cli::registerFleetCommands(app);
+  rail_planner::cli::registerDispatchCommand(app);
   rail_planner::cli::registerPlanCommand(app);
   rail_planner::cli::registerRouteCommand(app);
   rail_planner::cli::registerUwbCommands(app);
