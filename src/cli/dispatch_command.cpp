@@ -1,17 +1,22 @@
 // `rail_planner dispatch --config FILE --tasks FILE [--objective sum|makespan]
-// [--budget S] [--baseline greedy] [--seed N] [--exact-times]`: assigns a
-// tasks file's notifications to the workshop's robots (tasks::Dispatcher) and
-// prints, per robot, its deliveries in order with their times, then the
-// totals and, for the dispatcher, the greedy baseline's totals beside them.
-// Exit code 0 when every delivery has a robot, 3 when some have none (2 for
-// files that cannot be used, 1 on other errors).
+// [--budget S] [--baseline greedy] [--seed N] [--exact-times] [--coordinate]`:
+// assigns a tasks file's notifications to the workshop's robots
+// (tasks::Dispatcher) and prints, per robot, its deliveries in order with
+// their times, then the totals and, for the dispatcher, the greedy
+// baseline's totals beside them. --coordinate drives the legs through the
+// Coordinator (conflict-free timed routes) and validates them. Exit code 0
+// when every delivery has a robot (and, coordinated, every leg was driven),
+// 3 otherwise (2 for files that cannot be used, 1 on other errors).
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "cli/commands.hpp"
+#include "rail_planner/coordination/coordinator.hpp"
 #include "rail_planner/tasks/dispatcher.hpp"
+#include "rail_planner/tasks/leg_runner.hpp"
+#include "rail_planner/validation/validator.hpp"
 #include "rail_planner/tasks/task_loader.hpp"
 #include "rail_planner/track/workshop_loader.hpp"
 
@@ -26,6 +31,7 @@ struct DispatchArguments {
   std::string baseline;
   std::uint64_t seed = 1;
   bool exact_times = false;
+  bool coordinate = false;
 };
 
 std::string idOf(const track::TrackMap& map, common::StationIndex s) {
@@ -93,8 +99,27 @@ void runDispatch(const DispatchArguments& args) {
     std::printf("greedy baseline: %s (the dispatcher's %s is %.1f %% lower)\n", b.summary().c_str(),
                 tasks::toString(options.objective), theirs > 0.0 ? 100.0 * (theirs - ours) / theirs : 0.0);
   }
-  std::printf("times are the dispatcher's estimates: the coordinator adds the waiting that makes the legs conflict-free\n");
-  exitCode() = a.unassigned.empty() ? 0 : 3;
+  bool driven = true;
+  if (args.coordinate) {
+    coordination::Coordinator coordinator(workshop.track, workshop.kinematics);
+    const tasks::LegRun run = tasks::driveLegs(coordinator, a);
+    const auto report = validation::validate(workshop.track, workshop.kinematics,
+                                             coordinator.itineraries(), coordinator.closures());
+    std::printf("coordinated: %zu/%zu legs driven, sum of completions %.1f s (%+.1f %% on the estimate), "
+                "makespan %.1f s\n",
+                run.legs_issued, run.legs, run.sum_of_completions,
+                a.sum_of_completions > 0.0 ? 100.0 * (run.sum_of_completions - a.sum_of_completions) / a.sum_of_completions : 0.0,
+                run.makespan);
+    for (const common::RobotId robot : run.stuck) {
+      std::printf("coordinated: robot %lld stands without a plan with legs left (%s)\n",
+                  static_cast<long long>(robot), coordination::toString(coordinator.status(robot)));
+    }
+    std::printf("validator on the coordinated legs: %s\n", report.summary().c_str());
+    driven = run.complete() && report.ok();
+  } else {
+    std::printf("times are the dispatcher's estimates: the coordinator adds the waiting that makes the legs conflict-free (--coordinate)\n");
+  }
+  exitCode() = a.unassigned.empty() && driven ? 0 : 3;
 }
 
 }  // namespace
@@ -121,6 +146,8 @@ void registerDispatchCommand(CLI::App& app) {
   command->add_flag("--exact-times", args->exact_times,
                     "exact Table 1 travel times with turns (one search per depot and station) "
                     "instead of the lower bounds");
+  command->add_flag("--coordinate", args->coordinate,
+                    "drive the legs through the coordinator (conflict-free timed routes) and validate them");
   command->callback([args]() { runDispatch(*args); });
 }
 

@@ -2,6 +2,7 @@ target_sources(rail_planner_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/assignment.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/dispatcher.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/leg_requests.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/leg_runner.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/task_loader.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/travel_times.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/internal/solver.cpp

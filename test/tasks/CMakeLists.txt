@@ -19,6 +19,8 @@ if(TARGET rail_planner_cli)
     "-DEXPECT_STDOUT=objective sum, regret insertion.*\nr1 +1 .*\nr6 .*totals: 15 deliveries, sum of completions [0-9.]+ s.*0 unassigned\nsearch: .*\ngreedy baseline: 15 deliveries")
   rail_planner_dispatch_test(makespan "dispatch|--config|${demo}|--tasks|${demo_tasks}|--objective|makespan|--exact-times" 0
     "-DEXPECT_STDOUT=objective makespan, .*exact \\(turns included\\).*the dispatcher's makespan is")
+  rail_planner_dispatch_test(coordinate "dispatch|--config|${demo}|--tasks|${demo_tasks}|--coordinate" 0
+    "-DEXPECT_STDOUT=coordinated: [0-9]+/[0-9]+ legs driven, sum of completions [0-9.]+ s \\(\\+[0-9.]+ % on the estimate\\).*\nvalidator on the coordinated legs: conflict-free: 6 robots")
   rail_planner_dispatch_test(greedy "dispatch|--config|${demo}|--tasks|${demo_tasks}|--baseline|greedy" 0
     "-DEXPECT_STDOUT=greedy nearest-idle baseline.*totals: 15 deliveries")
   rail_planner_dispatch_test(unassigned "dispatch|--config|${demo}|--tasks|${data}/heavy_tasks.yaml" 3

@@ -3,11 +3,13 @@
 // the end of one leg sets off on the next after its dwell), and each plan
 // through the independent validator.
 #include "rail_planner/tasks/leg_requests.hpp"
+#include "rail_planner/tasks/leg_runner.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <map>
+#include <random>
 
 #include "rail_planner/coordination/coordinator.hpp"
 #include "rail_planner/planning/fleet_planner.hpp"
@@ -85,43 +87,22 @@ TEST(LegRequestsTest, FirstLegsPlanConflictFreeWithTheFleetPlanner) {
 
 TEST(LegRequestsTest, EveryLegChainsThroughTheCoordinatorConflictFree) {
   const Assignment a = demoAssignment();
-  const auto legs = legRequests(a);
   coordination::Coordinator coordinator(demoWorkshop().track, demoWorkshop().kinematics);
-  coordinator.coordinate(firstLegRequests(a));
-  std::map<common::RobotId, std::size_t> next;  // the robot's next leg
-  std::map<common::RobotId, const std::vector<LegRequest>*> of;
-  std::size_t issued = 0, total = 0;
-  for (const auto& l : legs) {
-    total += l.size();
-    if (l.empty()) continue;
-    next[l.front().request.robot] = 1;
-    of[l.front().request.robot] = &l;
-    ++issued;
+  const LegRun run = driveLegs(coordinator, a);
+  EXPECT_TRUE(run.complete()) << run.legs_issued << " of " << run.legs << " legs, "
+                              << run.stuck.size() << " robots stuck";
+  EXPECT_EQ(run.deliveries.size(), a.deliveries);
+  for (const CoordinatedDelivery& d : run.deliveries) {
+    // The dispatcher's times are lower bounds: no waiting, no turns.
+    EXPECT_GE(d.complete, d.planned_complete - 1e-6) << "delivery " << d.delivery;
+    EXPECT_LT(d.complete, common::kInfiniteTime) << "delivery " << d.delivery;
   }
-  for (std::size_t step = 0; step < total; ++step) {
-    // The robot that arrives first at the end of its leg sets off on the next one.
-    common::RobotId who = 0;
-    common::Time when = common::kInfiniteTime;
-    for (const auto& [robot, k] : next) {
-      if (k >= of[robot]->size() || coordinator.status(robot) != coordination::RobotStatus::Planned) continue;
-      const common::Time arrival = coordinator.itinerary(robot).arrival;
-      if (arrival < when) {
-        when = arrival;
-        who = robot;
-      }
-    }
-    if (who == 0) break;
-    const LegRequest& leg = (*of[who])[next[who]++];
-    planning::Request request = leg.request;
-    request.release_time = std::max(request.release_time, when + leg.dwell_s);
-    const auto result = coordinator.addRequest(request, std::max(when, coordinator.now()));
-    EXPECT_TRUE(result.conflicts_after.empty()) << result.event;
-    ++issued;
-  }
-  EXPECT_EQ(issued, total) << "some legs were never driven";
-  for (const auto& [robot, k] : next) {
+  EXPECT_GE(run.sum_of_completions, a.sum_of_completions - 1e-6);
+  const auto legs = legRequests(a);
+  for (const auto& legs_of : legs) {
+    if (legs_of.empty()) continue;
+    const common::RobotId robot = legs_of.front().request.robot;
     EXPECT_EQ(coordinator.status(robot), coordination::RobotStatus::Planned) << "robot " << robot;
-    const auto& legs_of = *of[robot];
     EXPECT_EQ(coordinator.itinerary(robot).goal(), legs_of.back().request.goal) << "robot " << robot;
     // The route passes every leg's goal in order.
     const auto route = coordinator.itinerary(robot).route();
@@ -134,6 +115,49 @@ TEST(LegRequestsTest, EveryLegChainsThroughTheCoordinatorConflictFree) {
   const auto report = validation::validate(demoWorkshop().track, demoWorkshop().kinematics,
                                            coordinator.itineraries(), coordinator.closures());
   EXPECT_TRUE(report.ok()) << report.summary();
+}
+
+TEST(LegRequestsTest, RandomDemoDaysDriveConflictFree) {
+  const TaskConfig tasks =
+      loadTaskConfig(std::string(TEST_DATA_DIR) + "/tasks/demo_tasks.yaml", demoWorkshop());
+  const auto ws = test::demoWorkstations();
+  int complete = 0;
+  for (std::uint64_t seed = 1; seed <= 24; ++seed) {
+    std::mt19937_64 rng(seed);
+    std::vector<Notification> notes;
+    for (int i = 0; i < 20; ++i) {
+      const std::string& material = tasks.setup.materials[rng() % tasks.setup.materials.size()].name;
+      notes.push_back({i + 1, ws[rng() % ws.size()], material, 1 + static_cast<int>(rng() % 4),
+                       static_cast<double>(rng() % 600), std::nullopt});
+    }
+    DispatchOptions options;
+    options.max_rounds = 20;
+    options.time_budget_s = 60.0;
+    options.seed = seed;
+    Dispatcher dispatcher(demoWorkshop().track, demoWorkshop().kinematics, tasks.setup, options);
+    const Assignment& a = dispatcher.addNotifications(notes, 0.0);
+    coordination::Coordinator coordinator(demoWorkshop().track, demoWorkshop().kinematics);
+    const LegRun run = driveLegs(coordinator, a);
+    complete += run.complete() ? 1 : 0;
+    if (!run.complete()) std::cout << "[ drive ] seed " << seed << ": " << run.legs_issued << " of " << run.legs << " legs\n";
+    const auto report = validation::validate(demoWorkshop().track, demoWorkshop().kinematics,
+                                             coordinator.itineraries(), coordinator.closures());
+    EXPECT_TRUE(report.ok()) << "seed " << seed << ": " << report.summary();
+  }
+  // Measured: 24 of 24 (39 of seeds 1..40). Seed 37 ends in a swap: r1 parked
+  // at workstation 57 is to go to M2 where r2 stands, r2 is to go to 57; each
+  // goal is held by the other, both are held, conflict-free, and neither
+  // gives way. The dispatcher does not model one robot at a time per station.
+  EXPECT_GE(complete, 23);
+  std::cout << "[ drive ] " << complete << " of 24 days drove every leg\n";
+}
+
+TEST(LegRequestsTest, AnEmptyAssignmentDrivesNothing) {
+  coordination::Coordinator coordinator(demoWorkshop().track, demoWorkshop().kinematics);
+  const LegRun run = driveLegs(coordinator, Assignment{});
+  EXPECT_TRUE(run.complete());
+  EXPECT_EQ(run.legs, 0u);
+  EXPECT_TRUE(coordinator.robots().empty());
 }
 
 }  // namespace
