@@ -326,6 +326,41 @@ TEST(DispatcherTest, ADeliveryOnlyTheFaultedRobotCarriesIsReportedUnassigned) {
   EXPECT_EQ(back.deliveries, 1u);
 }
 
+TEST(DispatcherTest, UnreachableWorkstationsAndNoRobotsAreReportedNotPlanned) {
+  // 1 (depot) - 2 - 3 (workstation); 4 (workstation) joined to nothing.
+  track::TrackMap map;
+  map.addStation({1, track::StationKind::MaterialStation, {0.0, 0.0}, ""});
+  map.addStation({2, track::StationKind::Junction, {5.0, 0.0}, ""});
+  map.addStation({3, track::StationKind::Workstation, {10.0, 0.0}, ""});
+  map.addStation({4, track::StationKind::Workstation, {50.0, 50.0}, ""});
+  map.addSegment(0, 1);
+  map.addSegment(1, 2);
+  const track::Kinematics kinematics;
+  DeliverySetup setup;
+  setup.materials = {{"a", 1.0}};
+  setup.depots = {{0, {"a"}}};
+  setup.robots = {{7, 1, 1, 1, 10.0, ""}};
+  for (const Algorithm algorithm : {Algorithm::RegretLocalSearch, Algorithm::Greedy}) {
+    DispatchOptions options;
+    options.algorithm = algorithm;
+    Dispatcher d(map, kinematics, setup, options);
+    const Assignment& a = d.addNotifications(
+        {{1, 2, "a", 1, 0.0, std::nullopt}, {2, 3, "a", 1, 0.0, std::nullopt}}, 0.0);
+    ASSERT_EQ(a.deliveries, 1u);
+    EXPECT_EQ(a.robots[0].deliveries[0].notification, 1);
+    ASSERT_EQ(a.unassigned.size(), 1u);
+    EXPECT_EQ(a.unassigned[0].delivery.notification, 2);
+    EXPECT_NE(a.unassigned[0].reason.find("no robot reaches workstation 4"), std::string::npos)
+        << a.unassigned[0].reason;
+  }
+  setup.robots.clear();
+  Dispatcher none(map, kinematics, setup);
+  const Assignment& a = none.addNotifications({{1, 2, "a", 1, 0.0, std::nullopt}}, 0.0);
+  EXPECT_EQ(a.deliveries, 0u);
+  ASSERT_EQ(a.unassigned.size(), 1u);
+  EXPECT_NE(a.unassigned[0].reason.find("no active robot carries"), std::string::npos);
+}
+
 TEST(DispatcherTest, SameSeedSameResult) {
   for (const std::uint64_t seed : {1u, 2u}) {
     DispatchOptions options;

@@ -16,7 +16,8 @@ enum class Objective {
   Makespan           ///< the latest completion (then Σ completion times)
 };
 
-/// "sum", "makespan".
+/// @param objective an objective
+/// @return "sum" or "makespan"
 const char* toString(Objective objective);
 
 /// One delivery as planned: a notification, or one trip's part of it.
@@ -81,7 +82,8 @@ struct UnassignedDelivery {
 /// Why the improvement stopped.
 enum class StopReason { Converged, RoundLimit, EvaluationLimit, TimeBudget, Deadline, Interrupted };
 
-/// "converged", "round_limit", "evaluation_limit", "time_budget", "deadline", "interrupted".
+/// @param reason a stop reason
+/// @return "converged", "round_limit", "evaluation_limit", "time_budget", "deadline" or "interrupted"
 const char* toString(StopReason reason);
 
 /// What one dispatcher call did.
@@ -111,9 +113,10 @@ struct Assignment {
   common::Duration total_lateness = 0.0;
   DispatchStats stats;
 
-  /// The figure minimised (sum_of_completions or makespan).
+  /// @return the figure minimised: sum_of_completions or makespan
   common::Time objectiveValue() const;
-  /// "14 deliveries, sum of completions 3210.5 s, makespan 420.0 s, mean flow 120.3 s, 1 late".
+  /// @return one line, e.g. "15 deliveries, sum of completions 6900.0 s, makespan
+  ///         925.0 s, mean flow 361.7 s, 2 late (115.0 s), 0 unassigned"
   std::string summary() const;
 };
 
