@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <random>
 #include <string>
@@ -56,6 +57,11 @@ struct Value {
   double secondary = 0.0;
 };
 
+/// Tolerance of objective comparisons (s).
+inline constexpr double kEps = 1e-7;
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// a is better than b: lower primary, then lower secondary (beyond kEps).
 bool better(const Value& a, const Value& b);
 
 /// The problem: jobs, vehicles, times.
@@ -116,6 +122,22 @@ class Solution {
   double total_sum_ = 0.0;
   std::pair<double, std::size_t> top_[3];  ///< the three largest makespans, with their routes
 };
+
+/// A job's cheapest insertion into one route: keys compared lexicographically
+/// (sum objective: the route's sum increase, then its makespan; makespan
+/// objective: the route's new makespan, then the sum increase); key1 = kInf
+/// when the vehicle cannot take the job.
+struct Insertion {
+  double key1 = kInf;
+  double key2 = kInf;
+  std::size_t pos = 0;
+};
+
+bool lessKey(double a1, double a2, double b1, double b2);
+/// The cheapest insertion of `job` into `vehicle`'s route (`scratch`: a reused buffer).
+Insertion bestInsertion(const Solution& solution, std::size_t vehicle, int job, std::vector<int>& scratch);
+/// Inserts `job` at `pos` of `vehicle`'s route.
+void insertAt(Solution& solution, std::size_t vehicle, std::size_t pos, int job);
 
 /// Regret-k insertion of `jobs` into the solution; returns the jobs no vehicle can take.
 std::vector<int> regretInsert(Solution& solution, std::vector<int> jobs, int k);
