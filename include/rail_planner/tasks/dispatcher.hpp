@@ -131,7 +131,12 @@ class Dispatcher {
   const Assignment& assignment() const;
   const DeliverySetup& setup() const;
   const DispatchOptions& options() const;
-  /// Changes the options for later calls. @throw std::invalid_argument as the constructor
+  /**
+   * Changes the options for later calls (e.g. a smaller budget once running).
+   * @param options the new options
+   * @throw std::invalid_argument as the constructor, or when travel_times differs
+   *        (the tables are built at construction)
+   */
   void setOptions(const DispatchOptions& options);
   /// The travel times the dispatcher plans with.
   const TravelTimes& travelTimes() const;
