@@ -14,11 +14,6 @@ LegRun driveLegs(coordination::Coordinator& coordinator, const Assignment& assig
   std::map<std::size_t, common::Duration> unload_of;
   std::vector<planning::Request> first;
   std::map<common::RobotId, std::size_t> robot_index, next;  // next: the next leg to issue
-  std::map<common::RobotId, bool> standing;                  // in the plan only where it stands
-  std::vector<common::StationIndex> starts;
-  for (const auto& l : legs) {
-    if (!l.empty()) starts.push_back(l.front().request.start);
-  }
   for (std::size_t v = 0; v < assignment.robots.size(); ++v) {
     const RobotSchedule& r = assignment.robots[v];
     for (const PlannedDelivery& d : r.deliveries) {
@@ -29,19 +24,14 @@ LegRun driveLegs(coordination::Coordinator& coordinator, const Assignment& assig
     run.legs += legs[v].size();
     if (legs[v].empty()) continue;
     robot_index[r.robot] = v;
-    const planning::Request& leg = legs[v].front().request;
-    // A first leg into the station another robot starts from waits until that one has left.
-    if (std::count(starts.begin(), starts.end(), leg.goal) > 0) {
-      planning::Request stand = leg;
-      stand.goal = stand.start;
-      first.push_back(stand);
-      next[r.robot] = 0;
-      standing[r.robot] = true;
-    } else {
-      first.push_back(leg);
-      next[r.robot] = 1;
-      ++run.legs_issued;
-    }
+    // Every robot stands at its start from 0 (the coordinator's robots appear
+    // at their release: a first leg planned as such would let others drive
+    // through a robot still standing there); its first leg continues from there.
+    planning::Request stand = legs[v].front().request;
+    stand.goal = stand.start;
+    stand.release_time = 0.0;
+    first.push_back(stand);
+    next[r.robot] = 0;
   }
   if (first.empty()) return run;
   coordinator.coordinate(first);
@@ -52,11 +42,15 @@ LegRun driveLegs(coordination::Coordinator& coordinator, const Assignment& assig
   };
   // A leg waits while another robot's plan ends at its goal (parked there, or
   // heading there): robots take turns at a depot instead of meeting head-on
-  // on a single lane. When every leg waits, the earliest goes anyway.
+  // on a single lane. A held robot (no plan) locks nothing. When every leg
+  // waits, the earliest goes anyway.
   const auto locked = [&](common::RobotId robot, common::StationIndex goal) {
     for (const auto& [other, k] : next) {
       (void)k;
-      if (other != robot && coordinator.itinerary(other).goal() == goal) return true;
+      if (other != robot && coordinator.status(other) == coordination::RobotStatus::Planned &&
+          coordinator.itinerary(other).goal() == goal) {
+        return true;
+      }
     }
     return false;
   };

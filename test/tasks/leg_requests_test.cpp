@@ -104,6 +104,9 @@ TEST(LegRequestsTest, EveryLegChainsThroughTheCoordinatorConflictFree) {
     const common::RobotId robot = legs_of.front().request.robot;
     EXPECT_EQ(coordinator.status(robot), coordination::RobotStatus::Planned) << "robot " << robot;
     EXPECT_EQ(coordinator.itinerary(robot).goal(), legs_of.back().request.goal) << "robot " << robot;
+    // It stands at its start from 0, whenever its first leg is released.
+    EXPECT_EQ(coordinator.itinerary(robot).visits.front().t_in, 0.0) << "robot " << robot;
+    EXPECT_EQ(coordinator.itinerary(robot).start(), legs_of.front().request.start) << "robot " << robot;
     // The route passes every leg's goal in order.
     const auto route = coordinator.itinerary(robot).route();
     auto it = route.begin();
@@ -144,11 +147,11 @@ TEST(LegRequestsTest, RandomDemoDaysDriveConflictFree) {
                                              coordinator.itineraries(), coordinator.closures());
     EXPECT_TRUE(report.ok()) << "seed " << seed << ": " << report.summary();
   }
-  // Measured: 24 of 24 (39 of seeds 1..40). Seed 37 ends in a swap: r1 parked
-  // at workstation 57 is to go to M2 where r2 stands, r2 is to go to 57; each
-  // goal is held by the other, both are held, conflict-free, and neither
-  // gives way. The dispatcher does not model one robot at a time per station.
-  EXPECT_GE(complete, 23);
+  // Measured: 24 of 24 (and 40 of seeds 1..40). What could still stop a day:
+  // two parked robots that are to take each other's station hold each other
+  // (conflict-free, but neither gives way): the dispatcher does not model one
+  // robot at a time per station.
+  EXPECT_EQ(complete, 24);
   std::cout << "[ drive ] " << complete << " of 24 days drove every leg\n";
 }
 

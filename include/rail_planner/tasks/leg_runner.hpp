@@ -33,13 +33,16 @@ struct LegRun {
 
 /**
  * Drives an assignment's legs (legRequests()) through a coordinator, the way a
- * session does as robots arrive: coordinate() on every robot's first leg;
- * then, repeatedly, the robot that arrives first at the end of its leg sets
- * off on its next one (Coordinator::addRequest at its arrival, released no
- * earlier than the planned release and the arrival plus the dwell), until no
- * robot with legs left has a plan. The coordinator keeps the timed,
- * conflict-free itineraries (validate them with validation::validate).
- * Robots without deliveries are not added (they stay where they are).
+ * session does as robots arrive: every robot with legs stands at its start
+ * from 0 (coordinate() on requests that stay there); then, repeatedly, the
+ * robot that arrives first at the end of its leg (at first: every robot)
+ * sets off on its next one (Coordinator::addRequest at its arrival, released
+ * no earlier than the planned release and the arrival plus the dwell), until
+ * no robot with legs left has a plan. A leg into a station where another
+ * planned robot's itinerary ends waits its turn (when every leg waits, the
+ * earliest goes). The coordinator keeps the timed, conflict-free itineraries
+ * (validate them with validation::validate). Robots without deliveries are
+ * not added (they stay where they are).
  * @param coordinator a coordinator for the assignment's map (its state is replaced)
  * @param assignment a dispatcher's assignment (as of time 0: started legs are driven too)
  * @return what was served and when
