@@ -4,7 +4,9 @@ rail_planner_add_test(tasks_test SOURCES
   leg_requests_test.cpp
   travel_times_test.cpp)
 
-# `rail_planner dispatch` end to end (exit codes and what it prints).
+# `rail_planner dispatch` end to end (exit codes and what it prints). A budget
+# that cannot bind (the 100 rounds end the search first) keeps the output the
+# same on a loaded machine.
 if(TARGET rail_planner_cli)
   set(demo ${PROJECT_SOURCE_DIR}/config/workshop_demo.yaml)
   set(demo_tasks ${PROJECT_SOURCE_DIR}/config/tasks/demo_tasks.yaml)
@@ -15,11 +17,11 @@ if(TARGET rail_planner_cli)
         -DEXPECT_EXIT=${expect_exit} ${ARGN}
         -P ${PROJECT_SOURCE_DIR}/test/cmake/run_cli.cmake)
   endfunction()
-  rail_planner_dispatch_test(demo "dispatch|--config|${demo}|--tasks|${demo_tasks}" 0
+  rail_planner_dispatch_test(demo "dispatch|--config|${demo}|--tasks|${demo_tasks}|--budget|60" 0
     "-DEXPECT_STDOUT=objective sum, regret insertion.*\nr1 +1 .*\nr6 .*totals: 15 deliveries, sum of completions [0-9.]+ s.*0 unassigned\nsearch: .*\ngreedy baseline: 15 deliveries")
   rail_planner_dispatch_test(makespan "dispatch|--config|${demo}|--tasks|${demo_tasks}|--objective|makespan|--exact-times" 0
     "-DEXPECT_STDOUT=objective makespan, .*exact \\(turns included\\).*the dispatcher's makespan is")
-  rail_planner_dispatch_test(coordinate "dispatch|--config|${demo}|--tasks|${demo_tasks}|--coordinate" 0
+  rail_planner_dispatch_test(coordinate "dispatch|--config|${demo}|--tasks|${demo_tasks}|--coordinate|--budget|60" 0
     "-DEXPECT_STDOUT=coordinated: [0-9]+/[0-9]+ legs driven, sum of completions [0-9.]+ s \\(\\+[0-9.]+ % on the estimate\\).*\nvalidator on the coordinated legs: conflict-free: 6 robots")
   rail_planner_dispatch_test(greedy "dispatch|--config|${demo}|--tasks|${demo_tasks}|--baseline|greedy" 0
     "-DEXPECT_STDOUT=greedy nearest-idle baseline.*totals: 15 deliveries")
