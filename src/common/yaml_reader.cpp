@@ -210,6 +210,25 @@ std::optional<std::string> Reader::string(const Fields& fields, const char* key)
   return entry->value.Scalar();
 }
 
+std::optional<std::string> Reader::nonEmptyString(const Fields& fields, const char* key) {
+  const Entry* entry = fields.find(key);
+  if (entry == nullptr) return std::nullopt;
+  if (!entry->value.IsScalar() || entry->value.Scalar().empty()) {
+    report(fields.pathOf(key), entry->valueMark(),
+           "expected a non-empty string, got " + describe(entry->value));
+    return std::nullopt;
+  }
+  return entry->value.Scalar();
+}
+
+std::optional<std::string> Reader::stringItem(const YAML::Node& item, const std::string& path) {
+  if (!item.IsScalar() || item.Scalar().empty()) {
+    report(path, item.Mark(), "expected a non-empty string, got " + describe(item));
+    return std::nullopt;
+  }
+  return item.Scalar();
+}
+
 std::optional<std::vector<YAML::Node>> Reader::list(const Fields& fields, const char* key) {
   const Entry* entry = fields.find(key);
   if (entry == nullptr) return std::nullopt;

@@ -115,6 +115,12 @@ class Reader {
   /// A string (any plain or quoted scalar) at `key`; nullopt when absent or bad.
   std::optional<std::string> string(const Fields& fields, const char* key);
 
+  /// A non-empty string at `key` (names, material ids); nullopt when absent or bad.
+  std::optional<std::string> nonEmptyString(const Fields& fields, const char* key);
+
+  /// A non-empty string item of a list, at `path`; nullopt (reported) when bad.
+  std::optional<std::string> stringItem(const YAML::Node& item, const std::string& path);
+
   /// The items of a list at `key`; nullopt when absent, or not a list (reported).
   std::optional<std::vector<YAML::Node>> list(const Fields& fields, const char* key);
 
