@@ -5,11 +5,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <set>
 #include <stdexcept>
 #include <unordered_set>
 
+#include "coordination/internal/event_messages.hpp"
+#include "coordination/internal/horizon_policy.hpp"
 #include "coordination/internal/itinerary_spans.hpp"
 #include "rail_planner/planning/time_window_planner.hpp"
 #include "rail_planner/routing/classic_dijkstra.hpp"
@@ -93,12 +94,7 @@ constexpr Duration kTieTolerance = 1e-6;
 /// Slack of "has its front left the zone yet" (position()).
 constexpr Duration kBoundarySlack = 1e-6;
 
-std::string fmt(Time t) {
-  if (std::isinf(t)) return t > 0 ? "inf" : "-inf";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.1f", t);
-  return buffer;
-}
+std::string fmt(Time t) { return internal::formatTime(t); }
 
 }  // namespace
 
@@ -140,6 +136,8 @@ struct Coordinator::State {
         options(o),
         model(k),
         detector(m, k),
+        text(m),
+        horizon(o.horizon_s),
         table(m, k),
         empty_table(m, k),
         dijkstra(std::make_shared<routing::ClassicDijkstra>(m, k)) {}
@@ -149,6 +147,8 @@ struct Coordinator::State {
   CoordinatorOptions options;
   timing::WindowModel model;
   ConflictDetector detector;
+  internal::EventMessages text;
+  internal::HorizonPolicy horizon;
   reservation::ReservationTable table;
   reservation::ReservationTable empty_table;  // unobstructed timings
   std::shared_ptr<routing::ClassicDijkstra> dijkstra;
@@ -172,13 +172,7 @@ struct Coordinator::State {
     return it->second;
   }
 
-  std::string sid(StationIndex s) const { return std::to_string(map->station(s).id); }
-
-  std::string place(const Conflict& c) const {
-    if (c.atStation()) return "station " + sid(c.station);
-    if (c.from != kNoStation) return "segment " + sid(c.from) + "-" + sid(c.to);
-    return "the track";
-  }
+  std::string sid(StationIndex s) const { return text.station(s); }
 
   void ensurePlanner(const std::vector<std::vector<StationIndex>>& routes) {
     occupancy = std::make_shared<routing::NodeOccupancy>(
@@ -199,59 +193,40 @@ struct Coordinator::State {
   }
 
   // ----------------------------------------------------------- horizon ----
+  // Every reservation and conflict check sees a plan through the horizon
+  // policy: whole, or cut at the window's end.
 
-  /// The plans are conflict-free for what they reach by window_end
-  /// (CoordinatorOptions::horizon_s); +inf without a horizon.
-  Time window_end = kInfiniteTime;
-  bool windowed() const { return std::isfinite(options.horizon_s); }
+  bool isHeld(RobotId id) const {
+    const auto found = robots.find(id);
+    return found != robots.end() && found->second.status == RobotStatus::Held;
+  }
+  auto heldRobot() const {
+    return [this](RobotId id) { return isHeld(id); };
+  }
 
-  /// The part of an itinerary the table holds and conflicts are looked for
-  /// in: the visits it comes into by window_end. Beyond that the robot is not
-  /// there for anyone planning now (rolling-horizon resolution: the window
-  /// moves on with advanceHorizon() and what comes into it is resolved then).
+  /// The part of an itinerary the table holds (HorizonPolicy::cut()).
   timing::Itinerary window(const timing::Itinerary& itinerary) const {
-    timing::Itinerary part = itinerary;
-    if (!windowed()) return part;
-    std::size_t keep = 0;
-    while (keep < part.visits.size() && part.visits[keep].t_in <= window_end) ++keep;
-    part.visits.resize(keep);
-    // A held robot stands only until it is tried again (the next roll at the
-    // latest), not for good: others may plan past it beyond the window, and
-    // if it is still there when the window reaches them they yield then.
-    // Standing for good would cut its lane for everyone behind it at once.
-    if (!part.visits.empty() && part.visits.back().t_out == kInfiniteTime) {
-      const auto found = robots.find(itinerary.robot);
-      if (found != robots.end() && found->second.status == RobotStatus::Held) {
-        part.visits.back().t_out = std::max(part.visits.back().t_in, window_end);
-      }
-    }
-    return part;
+    return horizon.cut(itinerary, heldRobot());
   }
 
   void reserve(const timing::Itinerary& itinerary) {
-    if (windowed()) {
-      table.reserve(window(itinerary));
-    } else {
-      table.reserve(itinerary);
-    }
+    horizon.apply(itinerary, heldRobot(), [&](const timing::Itinerary& part) { table.reserve(part); });
   }
 
   std::vector<Conflict> conflictsWith(const timing::Itinerary& itinerary) const {
-    return windowed() ? detector.conflictsWith(window(itinerary), table)
-                      : detector.conflictsWith(itinerary, table);
+    return horizon.apply(itinerary, heldRobot(), [&](const timing::Itinerary& part) {
+      return detector.conflictsWith(part, table);
+    });
   }
 
   /// Whether two plans conflict, within the window.
   bool plansMeet(const timing::Itinerary& a, const timing::Itinerary& b) const {
-    return windowed() ? !detector.detect({window(a), window(b)}).empty()
-                      : !detector.detect({a, b}).empty();
+    return !detector.detect({window(a), window(b)}).empty();
   }
 
   /// The ConflictDetector over a set of plans, within the window.
   std::vector<Conflict> detectAll(std::vector<timing::Itinerary> itineraries) const {
-    if (windowed()) {
-      for (auto& it : itineraries) it = window(it);
-    }
+    horizon.cutAll(itineraries, heldRobot());
     return detector.detect(itineraries, table.closures());
   }
 
@@ -425,8 +400,7 @@ struct Coordinator::State {
     // good) makes both strategies infeasible: say so without searching the
     // whole time-expanded network to find out.
     if (!reachableForGood(table, anchor.station, r.request.goal)) {
-      d.delay_waiting.reason = d.replanning.reason =
-          "station " + sid(r.request.goal) + " cannot be reached while the track stays closed";
+      d.delay_waiting.reason = d.replanning.reason = text.goalCutOff(r.request.goal);
       d.delay_waiting.route = anchor.prefix.empty() ? route : initial.route();
       d.chosen = Strategy::Hold;
       return {d, timing::Itinerary{}};
@@ -444,7 +418,7 @@ struct Coordinator::State {
 
     timing::Itinerary replanned;
     if (!may_replan) {
-      d.replanning.reason = "its front is already on the next segment: it can only wait";
+      d.replanning.reason = internal::EventMessages::onlyWait();
     } else if (dw) {
       // No route can arrive before the planner's admissible bound: when delay
       // waiting already meets it, replanning cannot win (a route at the bound
@@ -454,7 +428,7 @@ struct Coordinator::State {
                                      anchor.earliest_departure + bound - model.turnPass() - model.straightPass());
       if (waited.arrival <= earliest + 1e-9) {
         may_replan = false;
-        d.replanning.reason = "not run: delay waiting arrives at the earliest time any route could";
+        d.replanning.reason = internal::EventMessages::replanNotNeeded();
       }
     }
     planning::Request request;
@@ -495,13 +469,12 @@ struct Coordinator::State {
         replanned = timed.itinerary;
         d.replanning = figures(replanned);
       } else {
-        d.replanning.reason = "the planner's route " + timed.reason;
+        d.replanning.reason = internal::EventMessages::plannerRouteFailed(timed.reason);
       }
     } else if (bounded && planned.status == planning::PlanStatus::WindowInfeasible) {
-      d.replanning.reason = "not run to the end: no route arrives earlier than delay waiting";
+      d.replanning.reason = internal::EventMessages::replanBoundedOut();
     } else {
-      d.replanning.reason = std::string("planner: ") + planned.toString() +
-                            (planned.message.empty() ? "" : " (" + planned.message + ")");
+      d.replanning.reason = internal::EventMessages::plannerFailed(planned.toString(), planned.message);
     }
 
     if (!may_replan && dw) {
@@ -587,8 +560,7 @@ struct Coordinator::State {
             continue;
           }
           if (braked.insert(id).second) {
-            brake(r, t, queue, result, held_now,
-                  "it brakes: " + describeConflict(id, hits.front()) + " on the way it is committed to");
+            brake(r, t, queue, result, held_now, text.brakes(id, hits.front()));
             continue;
           }
         }
@@ -617,7 +589,7 @@ struct Coordinator::State {
       if (!initial) {
         if (auto higher = decideAgainstHigher(r, p.anchor, route, work, why, t, queue)) {
           adopt(r, higher->first, higher->second, was_held, arrival_before,
-                why + " (planned before the lower robots in its way)", decisions, result);
+                internal::EventMessages::plannedBeforeLower(why), decisions, result);
           continue;
         }
       }
@@ -686,8 +658,7 @@ struct Coordinator::State {
         table.release(found->first);
         reserve(committed(found->second, t));
         Work w;
-        w.why = describeConflict(found->first, c) + " with robot " + std::to_string(r.request.robot) +
-                ", which has the higher priority and no other way";
+        w.why = text.yieldsToHigher(found->first, c, r.request.robot);
         w.trigger = c;
         w.has_trigger = true;
         queue.emplace(rank(found->second), w);
@@ -743,10 +714,8 @@ struct Coordinator::State {
       RobotChange change;
       change.robot = id;
       change.what = RobotChange::What::Held;
-      change.why = why + "; no feasible plan (delay waiting: " + decision.delay_waiting.reason +
-                   "; replanning: " + decision.replanning.reason + "), it " +
-                   (evaded ? "clears the way to station " + sid(r.itinerary.goal()) + " and waits there"
-                           : "stands at station " + sid(anchor.station));
+      change.why = text.held(why, decision.delay_waiting.reason, decision.replanning.reason, evaded,
+                             evaded ? r.itinerary.goal() : anchor.station);
       change.strategy = Strategy::Hold;
       change.arrival_before = arrival_before;
       change.arrival_after = kInfiniteTime;
@@ -768,8 +737,7 @@ struct Coordinator::State {
         table.release(other);
         reserve(initial ? startWindow(found->second) : committed(found->second, t));
         Work w;
-        w.why = "robot " + std::to_string(id) + " has no feasible plan and stands at station " +
-                sid(anchor.station) + " on its route";
+        w.why = text.standsInTheWay(id, anchor.station, /*on_route=*/true);
         w.trigger = c;
         w.has_trigger = true;
         queue.emplace(rank(found->second), w);
@@ -839,8 +807,8 @@ struct Coordinator::State {
   std::optional<Time> firstFreeArrival(StationIndex station, Time earliest, bool park,
                                        bool held_for_good = false) const {
     // held_for_good: a held robot standing there counts as standing for good
-    // (the window shows its stand only up to window_end, see window()).
-    if (held_for_good && windowed()) {
+    // (the window shows its stand only up to its end, see HorizonPolicy::cut()).
+    if (held_for_good && horizon.cutsHeldStands()) {
       for (const auto& hold : table.stationHolds(station)) {
         const auto found = robots.find(hold.robot);
         if (found == robots.end() || found->second.status != RobotStatus::Held) continue;
@@ -909,7 +877,7 @@ struct Coordinator::State {
       RobotChange change;
       change.robot = id;
       change.what = RobotChange::What::Stranded;
-      change.why = why + "; station " + sid(next) + " ahead is held for good, it stays on the segment";
+      change.why = text.stuckOnSegment(why, next);
       change.strategy = Strategy::Forced;
       change.arrival_before = arrival_before;
       change.arrival_after = kInfiniteTime;
@@ -974,8 +942,7 @@ struct Coordinator::State {
         table.release(other);
         reserve(committed(found->second, t));
         Work w;
-        w.why = "robot " + std::to_string(id) + " has stopped on segment " + sid(visits[k].station) +
-                "-" + sid(next);
+        w.why = text.stoppedOnSegment(id, visits[k].station, next);
         queue.emplace(rank(found->second), w);
       }
       r.pieces.push_back(piece);
@@ -1000,18 +967,7 @@ struct Coordinator::State {
                  why, decision, arrival_before);
   }
 
-  std::string describeConflict(RobotId id, const Conflict& c) const {
-    std::string others;
-    for (const RobotId other : c.robots) {
-      if (other == id) continue;
-      if (!others.empty()) others += ", ";
-      others += std::to_string(other);
-    }
-    std::string text = std::string(toString(c.kind)) + " conflict";
-    if (!others.empty()) text += " with robot " + others;
-    text += " at " + place(c) + " at " + fmt(c.t_begin) + " s";
-    return text;
-  }
+  std::string describeConflict(RobotId id, const Conflict& c) const { return text.conflict(id, c); }
 
   static void upsertChange(EventResult& result, const RobotChange& change) {
     for (RobotChange& existing : result.changes) {
@@ -1186,8 +1142,7 @@ struct Coordinator::State {
         table.release(other);
         reserve(committed(found->second, t));
         Work w;
-        w.why = "its route crosses " + resourceName(closure) + ", where robot " +
-                std::to_string(r.request.robot) + " is stranded";
+        w.why = text.crossesStranded(closure, r.request.robot);
         queue.emplace(rank(found->second), w);
       }
     }
@@ -1195,19 +1150,12 @@ struct Coordinator::State {
       RobotChange change;
       change.robot = r.request.robot;
       change.what = RobotChange::What::Stranded;
-      change.why = "it was already driving onto the track closed by robot " + std::to_string(cause) +
-                   "'s fault and stops there";
+      change.why = text.strandedBy(cause);
       change.strategy = Strategy::Forced;
       change.arrival_before = arrival_before;
       change.arrival_after = kInfiniteTime;
       upsertChange(*result, change);
     }
-  }
-
-  std::string resourceName(const timing::Closure& c) const {
-    if (c.resource == timing::Closure::Resource::Station) return "station " + sid(c.index);
-    const track::Segment& s = map->segment(c.index);
-    return "segment " + sid(s.a) + "-" + sid(s.b);
   }
 
   // ------------------------------------------------------------ events ----
@@ -1246,7 +1194,7 @@ struct Coordinator::State {
     for (const RobotId id : stuck) {
       RobotRecord& r = robots.at(id);
       table.removeClosures(id);
-      resume(r, t, *result, "station " + sid(r.stop_next) + " ahead is free again", true);
+      resume(r, t, *result, text.aheadFreeAgain(r.stop_next), true);
     }
   }
 
@@ -1263,7 +1211,7 @@ struct Coordinator::State {
       if (classic) from_anchor = classic.stations;
     }
     auto [decision, chosen] = decide(r, p.anchor, from_anchor, r.itinerary, Conflict{},
-                                     "retried: it had no feasible plan");
+                                     internal::EventMessages::retriedHeld());
     if (decision.chosen == Strategy::Hold) {
       reserve(r.itinerary);
       return;
@@ -1298,10 +1246,7 @@ struct Coordinator::State {
   /// to closed track, else the lower rank) re-coordinates, in rank order,
   /// against everything else in the window. Held robots are tried again.
   void rollWindow(Time t, EventResult& result) {
-    if (!windowed()) return;
-    const Time end = t + options.horizon_s;
-    if (end <= window_end) return;
-    window_end = end;
+    if (!horizon.rollTo(t)) return;
     for (const auto& [id, r] : robots) {
       table.release(id);
       for (const auto& piece : r.pieces) reserve(piece);
@@ -1330,7 +1275,7 @@ struct Coordinator::State {
         }
         if (!yields) continue;
         Work w;
-        w.why = describeConflict(id, c) + ", now within the planning window";
+        w.why = text.withinWindow(id, c);
         w.trigger = c;
         w.has_trigger = true;
         queue.emplace(rank(r), w);
@@ -1406,7 +1351,7 @@ struct Coordinator::State {
     RobotChange change;
     change.robot = id;
     change.what = RobotChange::What::Resumed;
-    change.why = reason + "; it carries on" + (own ? " from station " + sid(anchor.station) : std::string());
+    change.why = text.carriesOn(reason, own, anchor.station);
     change.arrival_before = arrival_before;
     if (anchor.station == r.request.goal) {
       // Stopped at its goal: it simply stays parked there.
@@ -1442,8 +1387,7 @@ struct Coordinator::State {
           const auto found = robots.find(c.robots[i]);
           if (found == robots.end() || found->second.fixed()) continue;
           Work w;
-          w.why = "robot " + std::to_string(id) + " has no feasible plan and stands at station " +
-                  sid(anchor.station);
+          w.why = text.standsInTheWay(id, anchor.station, /*on_route=*/false);
           queue.emplace(rank(found->second), w);
         }
       }
@@ -1484,8 +1428,7 @@ struct Coordinator::State {
         involve(c.robots[i]);
         if (queue.count(rank(found->second))) continue;
         Work w;
-        w.why = describeConflict(found->first, c) + " with robot " + std::to_string(id) +
-                ", which " + what_happened;
+        w.why = text.meetsEventRobot(found->first, c, id, what_happened);
         w.trigger = c;
         w.has_trigger = true;
         queue.emplace(rank(found->second), w);
@@ -1526,8 +1469,7 @@ struct Coordinator::State {
         const RobotRecord& o = robots.at(other);
         if (queue.count(rank(o))) continue;
         Work w;
-        w.why = describeConflict(other, c) + " with robot " + std::to_string(id) + ", which " +
-                what_happened + " and has the higher priority";
+        w.why = text.yieldsToEventRobot(other, c, id, what_happened);
         w.trigger = c;
         w.has_trigger = true;
         queue.emplace(rank(o), w);
@@ -1571,7 +1513,6 @@ CoordinationReport Coordinator::coordinate(const std::vector<Request>& requests)
   s.robots.clear();
   s.table = reservation::ReservationTable(*s.map, s.kinematics);
   s.now = -kInfiniteTime;
-  s.window_end = kInfiniteTime;
   std::unordered_set<StationIndex> starts;
   for (const Request& q : requests) {
     if (q.start >= s.map->stationCount() || q.goal >= s.map->stationCount()) {
@@ -1599,11 +1540,9 @@ CoordinationReport Coordinator::coordinate(const std::vector<Request>& requests)
   }
 
   // With a horizon the first window starts at the earliest release.
-  if (s.windowed() && !requests.empty()) {
-    Time first = kInfiniteTime;
-    for (const Request& q : requests) first = std::min(first, q.release_time);
-    s.window_end = first + s.options.horizon_s;
-  }
+  Time first = kInfiniteTime;
+  for (const Request& q : requests) first = std::min(first, q.release_time);
+  s.horizon.restartAt(first);
 
   // Before: each robot on its classic route, no regard to the others.
   CoordinationReport report;
@@ -1649,7 +1588,7 @@ CoordinationReport Coordinator::coordinate(const std::vector<Request>& requests)
     if (r.status != RobotStatus::Held) continue;
     s.table.release(id);
     auto [decision, chosen] = s.decide(r, s.startAnchor(r), r.intended_route, r.itinerary,
-                                       Conflict{}, "retried after the robots it blocked");
+                                       Conflict{}, internal::EventMessages::retriedAfterBlocked());
     if (decision.chosen != Strategy::Hold) {
       r.itinerary = chosen;
       r.status = RobotStatus::Planned;
@@ -1713,15 +1652,16 @@ void Coordinator::adopt(const std::vector<AdoptedRobot>& robots, Time now) {
   // Conflicts are looked for in the new state (its window, its held robots);
   // the old one comes back when there are any.
   reservation::ReservationTable table(*s.map, s.kinematics);
-  Time window_end = s.windowed() ? now + s.options.horizon_s : kInfiniteTime;
+  internal::HorizonPolicy horizon = s.horizon;
+  horizon.restartAt(now);
   std::swap(s.robots, records);
   std::swap(s.table, table);
-  std::swap(s.window_end, window_end);
+  std::swap(s.horizon, horizon);
   const auto conflicts = s.detectAll(plans);
   if (!conflicts.empty()) {
     std::swap(s.robots, records);
     std::swap(s.table, table);
-    std::swap(s.window_end, window_end);
+    std::swap(s.horizon, horizon);
     throw std::invalid_argument("[Coordinator::adopt] the plans conflict: " +
                                 conflicts.front().describe(*s.map) +
                                 (conflicts.size() > 1 ? " (and " + std::to_string(conflicts.size() - 1) +
@@ -1767,8 +1707,7 @@ EventResult Coordinator::robotLate(RobotId robot, StationIndex where, Duration d
   }
   s.advance(t, "robotLate");
   EventResult result;
-  result.event = "robot " + std::to_string(robot) + " late by " + fmt(delay) + " s at station " +
-                 s.sid(where) + " (known at " + fmt(t) + " s)";
+  result.event = s.text.lateEvent(robot, where, delay, t);
   result.time = t;
   // Tentative: the same plan, leaving `where` `delay` later.
   timing::Itinerary tentative = x.itinerary;
@@ -1783,13 +1722,13 @@ EventResult Coordinator::robotLate(RobotId robot, StationIndex where, Duration d
   RobotChange change;
   change.robot = robot;
   change.what = RobotChange::What::Delayed;
-  change.why = "it leaves station " + s.sid(where) + " " + fmt(delay) + " s later than planned";
+  change.why = s.text.lateChange(where, delay);
   change.strategy = Strategy::Forced;
   change.arrival_before = x.itinerary.arrival;
   change.arrival_after = tentative.arrival;
   result.changes.push_back(change);
   x.strategy = Strategy::Forced;
-  s.applyTentative(x, tentative, t, result, "is late at station " + s.sid(where));
+  s.applyTentative(x, tentative, t, result, s.text.lateHappened(where));
   for (RobotChange& c : result.changes) {
     if (c.robot == robot) c.arrival_after = s.robots.at(robot).itinerary.arrival;
   }
@@ -1805,7 +1744,7 @@ EventResult Coordinator::robotFault(RobotId robot, Time now) {
   }
   s.advance(now, "robotFault");
   EventResult result;
-  result.event = "fault of robot " + std::to_string(robot) + " at " + fmt(now) + " s";
+  result.event = s.text.faultEvent(robot, now);
   result.time = now;
   const Time arrival_before = x.itinerary.arrival;
   if (x.status == RobotStatus::Stranded) {
@@ -1833,8 +1772,7 @@ EventResult Coordinator::robotFault(RobotId robot, Time now) {
       if (found == s.robots.end() || found->second.fixed()) continue;
       if (queue.count(s.rank(found->second))) continue;
       State::Work w;
-      w.why = "its route crosses " + s.resourceName(closure) + ", closed by robot " +
-              std::to_string(robot) + "'s fault";
+      w.why = s.text.crossesFault(closure, robot);
       queue.emplace(s.rank(found->second), w);
       involved.push_back(found->second.itinerary);
     }
@@ -1846,7 +1784,7 @@ EventResult Coordinator::robotFault(RobotId robot, Time now) {
       if (found == s.robots.end() || found->second.fixed()) continue;
       if (queue.count(s.rank(found->second))) continue;
       State::Work w;
-      w.why = "it would drive through robot " + std::to_string(robot) + ", stopped at " + s.place(c);
+      w.why = s.text.drivesThroughStopped(robot, c);
       queue.emplace(s.rank(found->second), w);
       involved.push_back(found->second.itinerary);
     }
@@ -1855,11 +1793,7 @@ EventResult Coordinator::robotFault(RobotId robot, Time now) {
   RobotChange change;
   change.robot = robot;
   change.what = RobotChange::What::Faulted;
-  change.why = "broke down; priority 0, " + [&] {
-    std::string closed;
-    for (const auto& c : stop.closures) closed += (closed.empty() ? "" : ", ") + s.resourceName(c);
-    return closed;
-  }() + " closed";
+  change.why = s.text.faultChange(stop.closures);
   change.strategy = Strategy::Forced;
   change.arrival_before = arrival_before;
   change.arrival_after = kInfiniteTime;
@@ -1883,7 +1817,7 @@ EventResult Coordinator::faultCleared(RobotId robot, Time now) {
   }
   s.advance(now, "faultCleared");
   EventResult result;
-  result.event = "fault of robot " + std::to_string(robot) + " cleared at " + fmt(now) + " s";
+  result.event = s.text.faultClearedEvent(robot, now);
   result.time = now;
   s.table.removeClosures(robot);
   // The robot, then those stranded behind it, in the order they stand.
@@ -1897,7 +1831,7 @@ EventResult Coordinator::faultCleared(RobotId robot, Time now) {
   for (const RobotId id : resume) {
     if (id != robot) s.table.removeClosures(id);
     s.resume(s.robots.at(id), now, result,
-             id == robot ? "its fault was cleared" : "robot " + std::to_string(robot) + "'s fault was cleared",
+             id == robot ? s.text.faultCause() : s.text.faultOfOtherCleared(robot),
              id == robot);
   }
   s.retryHeld(now, &result);
@@ -1911,8 +1845,7 @@ EventResult Coordinator::advanceHorizon(Time now) {
   EventResult result;
   result.time = now;
   s.rollWindow(now, result);
-  result.event = s.windowed() ? "planning window moved on to " + fmt(s.window_end) + " s (at " + fmt(now) + " s)"
-                              : "no planning horizon: the time (" + fmt(now) + " s) is recorded";
+  result.event = s.text.horizonEvent(s.horizon.windowed(), s.horizon.end(), now);
   s.finish(result);
   return result;
 }
@@ -1928,8 +1861,7 @@ EventResult Coordinator::addRequest(const Request& request, Time now) {
   s.advance(now, "addRequest");
   s.ensurePlanner();
   EventResult result;
-  result.event = "new request: robot " + std::to_string(request.robot) + " from station " +
-                 s.sid(request.start) + " to " + s.sid(request.goal) + " at " + fmt(now) + " s";
+  result.event = s.text.requestEvent(request.robot, request.start, request.goal, now);
   result.time = now;
   const Time release = std::max(now, request.release_time);
   const auto existing = s.robots.find(request.robot);
@@ -1951,7 +1883,7 @@ EventResult Coordinator::addRequest(const Request& request, Time now) {
                                   " is still underway at " + fmt(release) + " s");
     }
     change.arrival_before = r.itinerary.arrival;
-    change.why = "a new task from its parking place at station " + s.sid(request.start);
+    change.why = s.text.newTaskChange(request.start);
     // It sets off again: the parked window becomes a pass, the itinerary goes on.
     Request continued = request;
     continued.release_time = release;
@@ -1972,7 +1904,7 @@ EventResult Coordinator::addRequest(const Request& request, Time now) {
     tentative = s.unobstructed(r, anchor, classic.stations);
     // The plan runs from its anchor; the earlier past stays in the prefix.
     r.strategy = Strategy::Initial;
-    s.applyTentative(r, tentative, now, result, "set off on a new task");
+    s.applyTentative(r, tentative, now, result, s.text.newTaskHappened());
   } else {
     const auto classic = s.dijkstra->fastest(request.start, request.goal);
     if (!classic) {
@@ -1991,10 +1923,10 @@ EventResult Coordinator::addRequest(const Request& request, Time now) {
     r.intended_route = classic.stations;
     auto& inserted = s.robots.emplace(request.robot, std::move(r)).first->second;
     tentative = s.unobstructed(inserted, s.startAnchor(inserted), classic.stations);
-    change.why = "appears at station " + s.sid(request.start) + " at " + fmt(release) + " s";
+    change.why = s.text.appearsChange(request.start, release);
     change.arrival_before = kInfiniteTime;
     result.changes.push_back(change);
-    s.applyTentative(inserted, tentative, now, result, "was just added");
+    s.applyTentative(inserted, tentative, now, result, s.text.addedHappened());
     for (RobotChange& c : result.changes) {
       if (c.robot == request.robot) c.arrival_after = inserted.itinerary.arrival;
     }
@@ -2010,12 +1942,12 @@ EventResult Coordinator::removeRobot(RobotId robot, Time now) {
   RobotRecord& x = s.record(robot, "removeRobot");
   s.advance(now, "removeRobot");
   EventResult result;
-  result.event = "robot " + std::to_string(robot) + " removed at " + fmt(now) + " s";
+  result.event = s.text.removedEvent(robot, now);
   result.time = now;
   RobotChange change;
   change.robot = robot;
   change.what = RobotChange::What::Removed;
-  change.why = "taken off the track; its reservations are released";
+  change.why = s.text.removedChange();
   change.arrival_before = x.itinerary.arrival;
   s.table.release(robot);
   s.table.removeClosures(robot);
@@ -2052,7 +1984,7 @@ std::vector<RobotId> Coordinator::robots() const {
 }
 const reservation::ReservationTable& Coordinator::table() const { return state_->table; }
 common::Time Coordinator::now() const { return state_->now; }
-common::Time Coordinator::horizonEnd() const { return state_->window_end; }
+common::Time Coordinator::horizonEnd() const { return state_->horizon.end(); }
 const track::TrackMap& Coordinator::map() const { return *state_->map; }
 const track::Kinematics& Coordinator::kinematics() const { return state_->kinematics; }
 

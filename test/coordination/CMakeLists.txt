@@ -7,7 +7,9 @@ rail_planner_add_test(coordination_test SOURCES
   horizon_test.cpp
   coordinator_hooks_test.cpp
   fab_faults_test.cpp
-  spacetime_svg_test.cpp)
+  spacetime_svg_test.cpp
+  event_messages_test.cpp
+  horizon_policy_test.cpp)
 
 # The main job end to end: `rail_planner plan` on each shipped scenario.
 if(TARGET rail_planner_cli)
