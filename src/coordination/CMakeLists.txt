@@ -3,6 +3,7 @@ target_sources(rail_planner_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/coordinator.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/delay_waiting.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/scenario_loader.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/internal/coordination_rule.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/internal/event_messages.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/internal/itinerary_spans.cpp)
 # src/coordination/internal/ helpers are included as "coordination/internal/...", never installed.

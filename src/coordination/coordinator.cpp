@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <unordered_set>
 
+#include "coordination/internal/coordination_rule.hpp"
 #include "coordination/internal/event_messages.hpp"
 #include "coordination/internal/horizon_policy.hpp"
 #include "coordination/internal/itinerary_spans.hpp"
@@ -89,8 +90,6 @@ StrategyComparison compareStrategies(const Decision& d) {
 
 namespace {
 
-/// Arrivals closer than this are a tie (then the shorter distance decides).
-constexpr Duration kTieTolerance = 1e-6;
 /// Slack of "has its front left the zone yet" (position()).
 constexpr Duration kBoundarySlack = 1e-6;
 
@@ -247,17 +246,6 @@ struct Coordinator::State {
     return anchor;
   }
 
-  static StrategyFigures figures(const timing::Itinerary& it) {
-    StrategyFigures f;
-    f.feasible = !it.empty();
-    f.route = it.route();
-    f.arrival = it.arrival;
-    f.travel_time = it.travel_time;
-    f.distance_m = it.distance_m;
-    f.waiting = it.waiting;
-    return f;
-  }
-
   /// Where a robot stands at `now`: the index of the visit whose zone it is in
   /// with its front not yet out, or that it is driving into.
   struct Position {
@@ -334,53 +322,9 @@ struct Coordinator::State {
 
   // ------------------------------------------------------------ decide ----
 
-  /// Whether `goal` can be reached from `from` over track that is not shut for
-  /// good: closures without end, and stations held for good by parked or
-  /// standing robots (the goal may not be one of those). O(stations) when
-  /// something is shut for good, O(1) otherwise.
-  bool reachableForGood(const reservation::ReservationTable& t, StationIndex from,
-                        StationIndex goal) const {
-    std::vector<char> shut_station;
-    std::vector<char> shut_segment;
-    bool any = false;
-    for (const auto& c : t.closures()) {
-      if (c.until != kInfiniteTime) continue;
-      auto& list = c.resource == timing::Closure::Resource::Station ? shut_station : shut_segment;
-      if (list.empty()) {
-        list.assign(c.resource == timing::Closure::Resource::Station ? map->stationCount()
-                                                                      : map->segmentCount(), 0);
-      }
-      list[c.index] = 1;
-      any = true;
-    }
-    if (!any) return true;
-    const auto blocked = [&](StationIndex s) {
-      if (!shut_station.empty() && shut_station[s]) return true;
-      const auto& holds = t.stationHolds(s);
-      return !holds.empty() && holds.back().latest_out == kInfiniteTime && t.permanentHold(s).has_value();
-    };
-    if (from == goal) return !blocked(goal);
-    std::vector<char> seen(map->stationCount(), 0);
-    std::vector<StationIndex> stack{from};
-    seen[from] = 1;
-    while (!stack.empty()) {
-      const StationIndex s = stack.back();
-      stack.pop_back();
-      for (const auto& next : map->neighbours(s)) {
-        if (seen[next.station]) continue;
-        if (!shut_segment.empty() && shut_segment[next.segment]) continue;
-        if (blocked(next.station)) continue;
-        if (next.station == goal) return true;
-        seen[next.station] = 1;
-        stack.push_back(next.station);
-      }
-    }
-    return false;
-  }
-
   /// The coordination rule for one robot against everything in the table
-  /// (which must not hold the robot): delay waiting on `route`, replanning
-  /// from the anchor; the earlier arrival wins, ties the shorter distance.
+  /// (which must not hold the robot), or against `against`
+  /// (internal::decide()).
   std::pair<Decision, timing::Itinerary> decide(const RobotRecord& r, const Anchor& anchor,
                                                 const std::vector<StationIndex>& route,
                                                 const timing::Itinerary& initial,
@@ -388,114 +332,20 @@ struct Coordinator::State {
                                                 bool may_replan = true,
                                                 const reservation::ReservationTable* against = nullptr) {
     ensurePlanner();
-    const reservation::ReservationTable& table = against != nullptr ? *against : this->table;
-    Decision d;
-    d.robot = r.request.robot;
-    d.priority = r.priority;
-    d.trigger = trigger;
-    d.why = std::move(why);
-    d.initial = figures(initial);
-
-    // A goal cut off for good (closed track with no end, robots parked for
-    // good) makes both strategies infeasible: say so without searching the
-    // whole time-expanded network to find out.
-    if (!reachableForGood(table, anchor.station, r.request.goal)) {
-      d.delay_waiting.reason = d.replanning.reason = text.goalCutOff(r.request.goal);
-      d.delay_waiting.route = anchor.prefix.empty() ? route : initial.route();
-      d.chosen = Strategy::Hold;
-      return {d, timing::Itinerary{}};
-    }
-    timing::Itinerary waited;
-    const auto dw = scheduleFixedRoute(*map, model, table, anchor, route, r.request.robot,
-                                       r.request.priority, occupancy.get());
-    if (dw) {
-      waited = dw.itinerary;
-      d.delay_waiting = figures(waited);
-    } else {
-      d.delay_waiting.reason = dw.reason;
-      d.delay_waiting.route = anchor.prefix.empty() ? route : initial.route();
-    }
-
-    timing::Itinerary replanned;
-    if (!may_replan) {
-      d.replanning.reason = internal::EventMessages::onlyWait();
-    } else if (dw) {
-      // No route can arrive before the planner's admissible bound: when delay
-      // waiting already meets it, replanning cannot win (a route at the bound
-      // is also a shortest one, so not even the tie-break), and is not run.
-      const Duration bound = planner->lowerBound(anchor.station, r.request.goal);
-      const Time earliest = std::max(anchor.t_in + bound,
-                                     anchor.earliest_departure + bound - model.turnPass() - model.straightPass());
-      if (waited.arrival <= earliest + 1e-9) {
-        may_replan = false;
-        d.replanning.reason = internal::EventMessages::replanNotNeeded();
-      }
-    }
-    planning::Request request;
-    request.robot = r.request.robot;
-    request.priority = r.request.priority;
-    request.start = anchor.station;
-    request.goal = r.request.goal;
-    request.standing_since = anchor.t_in;
-    request.release_time = std::max(anchor.t_in, anchor.earliest_departure - model.startExit());
-    // The planner starts a robot standing at `start` (a start pass, t_0); a
-    // robot in the middle of its route passes the anchor straight or turning,
-    // which is longer. Give the planner the longest pass (its times are then
-    // no earlier than the real ones); the exact re-timing below takes the
-    // slack back. (PlanRequest has no "arriving from": see the notes.)
-    Duration slack = 0.0;
-    if (!anchor.prefix.empty()) {
-      const Duration longest = std::max(model.straightPass(), model.turnPass());
-      request.release_time = std::max(request.release_time, anchor.t_in + longest - model.startExit());
-      slack = longest - std::min(model.straightPass(), model.turnPass()) +
-              std::max(model.bodyLag(timing::PassKind::Turn), model.bodyLag(timing::PassKind::Straight));
-    }
-    const bool bounded = dw && options.bound_replanning_by_delay_waiting;
-    if (bounded) request.deadline = waited.arrival + kTieTolerance + slack;
-    planning::TimeWindowPlanner::Options limits;
-    limits.time_limit_s = options.planner_time_limit_s;
-    limits.max_expansions = options.planner_max_expansions;
-    limits.interrupt_flag = options.interrupt_flag;
-    const auto planned = may_replan ? planner->plan(request, table, limits)
-                                    : planning::TimeWindowPlanner::Result{};
-    if (!may_replan) {
-      // (the reason is set above)
-    } else if (planned) {
-      // Exact times for the whole route (the fixed past decides the pass at
-      // the anchor, which the planner sees as a start).
-      const auto timed = scheduleFixedRoute(*map, model, table, anchor, planned.itinerary.route(),
-                                            r.request.robot, r.request.priority, occupancy.get());
-      if (timed) {
-        replanned = timed.itinerary;
-        d.replanning = figures(replanned);
-      } else {
-        d.replanning.reason = internal::EventMessages::plannerRouteFailed(timed.reason);
-      }
-    } else if (bounded && planned.status == planning::PlanStatus::WindowInfeasible) {
-      d.replanning.reason = internal::EventMessages::replanBoundedOut();
-    } else {
-      d.replanning.reason = internal::EventMessages::plannerFailed(planned.toString(), planned.message);
-    }
-
-    if (!may_replan && dw) {
-      d.chosen = Strategy::DelayWaiting;
-      return {d, waited};
-    }
-    if (d.delay_waiting.feasible && d.replanning.feasible) {
-      const double a = d.delay_waiting.arrival;
-      const double b = d.replanning.arrival;
-      bool take_replan = b < a - kTieTolerance;
-      if (std::abs(a - b) <= kTieTolerance) take_replan = d.replanning.distance_m < d.delay_waiting.distance_m - 1e-9;
-      d.chosen = take_replan ? Strategy::Replanning : Strategy::DelayWaiting;
-    } else if (d.delay_waiting.feasible) {
-      d.chosen = Strategy::DelayWaiting;
-    } else if (d.replanning.feasible) {
-      d.chosen = Strategy::Replanning;
-    } else {
-      d.chosen = Strategy::Hold;
-      return {d, timing::Itinerary{}};
-    }
-    return {d, d.chosen == Strategy::Replanning ? replanned : waited};
+    internal::RuleQuery query;
+    query.robot = r.request.robot;
+    query.priority = r.priority;
+    query.request_priority = r.request.priority;
+    query.goal = r.request.goal;
+    query.anchor = anchor;
+    query.route = route;
+    query.initial = initial;
+    query.trigger = trigger;
+    query.why = std::move(why);
+    query.may_replan = may_replan;
+    const internal::RuleContext context{*map, model, *planner, occupancy.get(), options, text};
+    auto outcome = internal::decide(context, against != nullptr ? *against : table, query);
+    return {std::move(outcome.decision), std::move(outcome.plan)};
   }
 
   /// An open-ended hold at the robot's position: it stays where it is.
@@ -775,23 +625,9 @@ struct Coordinator::State {
         if (!spurs_only || map->neighbours(next.station).size() == 1) candidates.push_back(next.station);
       }
     }
+    const auto limits = internal::plannerLimits(options);
     for (std::size_t i = 0; i < candidates.size(); ++i) {
-      planning::Request request;
-      request.robot = r.request.robot;
-      request.priority = r.request.priority;
-      request.start = anchor.station;
-      request.goal = candidates[i];
-      request.standing_since = anchor.t_in;
-      request.release_time = std::max(anchor.t_in, anchor.earliest_departure - model.startExit());
-      if (!anchor.prefix.empty()) {  // the longest pass at the anchor, as in decide()
-        request.release_time = std::max(request.release_time,
-                                        anchor.t_in + std::max(model.straightPass(), model.turnPass()) -
-                                            model.startExit());
-      }
-      planning::TimeWindowPlanner::Options limits;
-      limits.time_limit_s = options.planner_time_limit_s;
-      limits.max_expansions = options.planner_max_expansions;
-      limits.interrupt_flag = options.interrupt_flag;
+      const auto request = internal::plannerRequest(model, r.request.robot, r.request.priority, anchor, candidates[i]);
       const auto planned = planner->plan(request, table, limits);
       if (!planned) continue;
       const auto timed = scheduleFixedRoute(*map, model, table, anchor, planned.itinerary.route(),

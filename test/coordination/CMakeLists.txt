@@ -9,7 +9,8 @@ rail_planner_add_test(coordination_test SOURCES
   fab_faults_test.cpp
   spacetime_svg_test.cpp
   event_messages_test.cpp
-  horizon_policy_test.cpp)
+  horizon_policy_test.cpp
+  coordination_rule_test.cpp)
 
 # The main job end to end: `rail_planner plan` on each shipped scenario.
 if(TARGET rail_planner_cli)
