@@ -14,7 +14,8 @@
 #include <vector>
 
 #include "coordination/internal/fleet_state.hpp"
-#include "rail_planner/coordination/coordinator.hpp"
+#include "rail_planner/coordination/coordinator_options.hpp"
+#include "rail_planner/coordination/types.hpp"
 
 namespace rail_planner::coordination::internal {
 

@@ -12,7 +12,8 @@
 #include <vector>
 
 #include "rail_planner/common/types.hpp"
-#include "rail_planner/coordination/coordinator.hpp"
+#include "rail_planner/coordination/coordinator_options.hpp"
+#include "rail_planner/coordination/types.hpp"
 #include "rail_planner/coordination/delay_waiting.hpp"
 #include "rail_planner/planning/request.hpp"
 #include "rail_planner/planning/time_window_planner.hpp"

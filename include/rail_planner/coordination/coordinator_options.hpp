@@ -1,0 +1,54 @@
+#pragma once
+
+// The settings of a Coordinator: planner limits, the interrupt flag, the
+// replanning bound, whole-fleet verification and the rolling horizon.
+// Included by coordinator.hpp.
+#include <atomic>
+#include <cstddef>
+
+#include "rail_planner/common/types.hpp"
+
+namespace rail_planner::coordination {
+
+/// Settings of a Coordinator.
+struct CoordinatorOptions {
+  /// Planner time limit per call (the planner's own default: none).
+  double planner_time_limit_s = common::kInfiniteTime;
+  /// Planner expansion cap per call (0: none).
+  std::size_t planner_max_expansions = 0;
+  /// Goal tables the planner caches (0: the planner's default for the map).
+  std::size_t goal_cache_capacity = 0;
+  /// Polled by every planner search the coordinator runs
+  /// (TimeWindowPlanner::Options::interrupt_flag). While it is raised the
+  /// searches end at once (PlanStatus::Interrupted), so a call finishes with
+  /// what needs no search: delay waiting on the robot's route, else a hold
+  /// where it stands (the cascade queues the robots that meet it, as after
+  /// any failed search). Not owned: it must outlive the coordinator and its
+  /// copies. nullptr: none.
+  const std::atomic<bool>* interrupt_flag = nullptr;
+  /// Replanning searches only for routes that arrive no later than delay
+  /// waiting (the planner's deadline = delay waiting's arrival): the decision
+  /// is the same (the rule takes the earlier, ties the shorter), the search
+  /// far smaller. The price: when delay waiting wins, replanning's figures are
+  /// not known (reported as "no route arrives earlier"). Off for reports that
+  /// show both figures (the `plan` command's Table 7).
+  bool bound_replanning_by_delay_waiting = true;
+  /// After every event, run the full ConflictDetector on the whole fleet into
+  /// EventResult::conflicts_after (O(fleet); off for real-time use, where
+  /// conflicts_after covers the changed robots only).
+  bool verify_whole_fleet = false;
+  /// Rolling-horizon resolution (windowed, as in WHCA* / RHCR): conflicts are
+  /// resolved for what the plans come into up to horizonEnd() = the last
+  /// advanceHorizon() time + horizon_s; each robot plans against the others'
+  /// plans up to there and the free track beyond. The caller moves the window
+  /// on with advanceHorizon(now), more often than horizon_s minus the notice
+  /// a robot needs (the tests and the benchmark: every horizon_s / 2).
+  /// Searches and the cascade of an event then scale with the window, not the
+  /// plans' length; the price is that plans beyond the window may still
+  /// conflict (they are resolved when the window reaches them) and arrivals
+  /// are estimates. +inf (the default): whole plans are conflict-free after
+  /// every call, and advanceHorizon() does nothing.
+  double horizon_s = common::kInfiniteTime;
+};
+
+}  // namespace rail_planner::coordination

@@ -1,0 +1,140 @@
+#pragma once
+
+// The coordinator's vocabulary: how a plan came about (Strategy), what a
+// robot is doing (RobotStatus), the coordination rule's record (Decision),
+// and what coordinate() and each event report (CoordinationReport,
+// EventResult). Included by coordinator.hpp.
+#include <cstddef>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rail_planner/common/types.hpp"
+#include "rail_planner/coordination/conflict_detector.hpp"
+#include "rail_planner/planning/request.hpp"
+#include "rail_planner/timing/conflict.hpp"
+#include "rail_planner/timing/itinerary.hpp"
+
+namespace rail_planner::coordination {
+
+/// The coordinator plans planning::Request (the one request type; `name` labels
+/// a robot in reports).
+using planning::Request;
+
+/// How a robot's plan came about.
+enum class Strategy {
+  Initial,       ///< its classic route as planned: it had no conflict to resolve
+  DelayWaiting,  ///< the same route with waits at stations (ERRATA 12a)
+  Replanning,    ///< a new time-windowed route from where it is (ERRATA 12b)
+  Forced,        ///< set by an event and kept: a delay taken as reported, a faulted robot
+  Hold           ///< fallback: no feasible plan, it stands where it is
+};
+
+/// "initial", "delay_waiting", "replanning", "forced", "hold".
+const char* toString(Strategy strategy);
+
+/// What a robot is doing in the plan.
+enum class RobotStatus {
+  Planned,   ///< has an itinerary to its goal
+  Held,      ///< no feasible plan: stands where it is (open-ended hold), retried on later events
+  Faulted,   ///< broke down: priority 0, its track closed until faultCleared()
+  Stranded,  ///< stopped on a segment closed by another robot's fault, resumes with it
+  NoRoute    ///< the track joins no route from its start to its goal: stands at its start
+};
+
+/// "planned", "held", "faulted", "stranded", "no_route".
+const char* toString(RobotStatus status);
+
+/// One strategy's outcome for a robot (a row of the paper's Table 7).
+struct StrategyFigures {
+  bool feasible = false;
+  std::vector<common::StationIndex> route;  ///< the whole route, fixed past included
+  common::Time arrival = common::kInfiniteTime;
+  common::Duration travel_time = common::kInfiniteTime;  ///< arrival − the request's release
+  double distance_m = 0.0;
+  common::Duration waiting = 0.0;
+  std::string reason;  ///< why infeasible
+};
+
+/**
+ * One application of the coordination rule to a lower-priority robot in
+ * conflict (ERRATA 12): both strategies' figures, and which was taken. The
+ * paper's Table 7 is one such record.
+ */
+struct Decision {
+  common::RobotId robot = 0;
+  int priority = 0;
+  Conflict trigger;          ///< the first conflict it had to resolve (with whom, where, when)
+  std::string why;           ///< trigger in words
+  StrategyFigures initial;   ///< the plan that had the conflict
+  StrategyFigures delay_waiting;
+  StrategyFigures replanning;
+  Strategy chosen = Strategy::Initial;  ///< DelayWaiting, Replanning or Hold
+};
+
+/// The time percentages of a Decision, as the report prints them.
+struct StrategyComparison {
+  double delay_time_pct = 0.0;      ///< (delay − initial) / initial travel time, in %
+  double replan_time_pct = 0.0;     ///< (replan − initial) / initial travel time, in %
+  double delay_distance_pct = 0.0;  ///< (delay − initial) / initial distance, in %
+  double replan_distance_pct = 0.0; ///< (replan − initial) / initial distance, in %
+  /// Time saved by the chosen strategy against the other, relative to the other, in %
+  /// (the paper: replanning saves (231.4 − 197.1) / 231.4 = 14.8 %, ERRATA 13).
+  double saving_pct = 0.0;
+};
+
+/// @return the percentages of a decision with both strategies feasible (0 otherwise)
+StrategyComparison compareStrategies(const Decision& decision);
+
+/// The outcome of Coordinator::coordinate(): the paper's "before" and "after".
+struct CoordinationReport {
+  std::vector<timing::Itinerary> before;   ///< each robot on its classic route, no regard to others
+  std::vector<Conflict> conflicts_before;  ///< ConflictDetector on `before`
+  std::vector<timing::Itinerary> after;    ///< the coordinated plan (Coordinator::itineraries())
+  std::vector<Conflict> conflicts_after;   ///< ConflictDetector on `after` (empty unless a fallback failed)
+  std::vector<Decision> decisions;         ///< in the order they were taken
+  std::map<common::RobotId, Strategy> strategy;  ///< how each robot's plan came about
+  std::size_t replans = 0;                 ///< robots re-coordinated (a robot may count twice, see Coordinator)
+};
+
+/// What one event did to one robot.
+struct RobotChange {
+  enum class What { Added, Removed, Delayed, Faulted, Stranded, Resumed, Replanned, Held };
+  common::RobotId robot = 0;
+  What what = What::Replanned;
+  std::string why;                        ///< e.g. "its route crosses segment 1076-1077, closed by robot 3's fault"
+  Strategy strategy = Strategy::Forced;   ///< how its new plan came about
+  common::Time arrival_before = common::kInfiniteTime;
+  common::Time arrival_after = common::kInfiniteTime;
+  std::optional<Decision> decision;       ///< when the coordination rule was applied
+};
+
+/// "added", "removed", "delayed", "faulted", "stranded", "resumed", "replanned", "held".
+const char* toString(RobotChange::What what);
+
+/// What an event changed and why. Robots not listed keep their itineraries bit for bit.
+struct EventResult {
+  std::string event;                     ///< e.g. "fault of robot 3 at 40.000 s"
+  common::Time time = 0.0;               ///< the event's "now"
+  std::vector<Conflict> conflicts_before;  ///< the event's conflicts before re-coordination
+  std::vector<Conflict> conflicts_after;   ///< what is left (empty unless physically unavoidable)
+  std::vector<RobotChange> changes;
+  /// The robots whose plan was re-coordinated (subset of changes).
+  std::vector<common::RobotId> replanned() const;
+};
+
+/// A robot's plan as Coordinator::adopt() takes it.
+struct AdoptedRobot {
+  /// The robot's task: start = the first visit's station, goal, priority (>= 1),
+  /// release (the earliest it may move), name.
+  Request request;
+  /// Its plan, kept bit for bit (metrics included).
+  timing::Itinerary itinerary;
+  /// Planned (the itinerary ends parked at request.goal), Held (it stands
+  /// open-ended where the itinerary ends, retried at the next event) or
+  /// NoRoute (it stands open-ended at its start for good).
+  RobotStatus status = RobotStatus::Planned;
+};
+
+}  // namespace rail_planner::coordination
