@@ -10,7 +10,9 @@ rail_planner_add_test(coordination_test SOURCES
   spacetime_svg_test.cpp
   event_messages_test.cpp
   horizon_policy_test.cpp
-  coordination_rule_test.cpp)
+  coordination_rule_test.cpp
+  fleet_state_test.cpp
+  cascade_test.cpp)
 
 # The main job end to end: `rail_planner plan` on each shipped scenario.
 if(TARGET rail_planner_cli)
