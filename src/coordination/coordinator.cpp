@@ -37,6 +37,20 @@ struct Coordinator::State : internal::FleetState {
   using FleetState::FleetState;
 };
 
+namespace {
+
+/// An event call at `now` (after its input checks): the time moves on
+/// (@throw std::invalid_argument when it goes back), its context is made.
+EventContext startEvent(internal::FleetState& s, Time now, const char* method, std::string title) {
+  s.advance(now, method);
+  EventContext cx = EventContext::event(now);
+  cx.result.event = std::move(title);
+  cx.result.time = now;
+  return cx;
+}
+
+}  // namespace
+
 // ---------------------------------------------------------- Coordinator ----
 
 Coordinator::Coordinator(const track::TrackMap& map, const track::Kinematics& kinematics,
@@ -198,11 +212,8 @@ EventResult Coordinator::robotLate(RobotId robot, StationIndex where, Duration d
                                 std::to_string(robot) + " is not at, nor driving into, station " +
                                 s.sid(where));
   }
-  s.advance(t, "robotLate");
-  EventContext cx = EventContext::event(t);
+  EventContext cx = startEvent(s, t, "robotLate", s.text.lateEvent(robot, where, delay, t));
   EventResult& result = cx.result;
-  result.event = s.text.lateEvent(robot, where, delay, t);
-  result.time = t;
   // Tentative: the same plan, leaving `where` `delay` later.
   timing::Itinerary tentative = x.itinerary;
   tentative.visits[w].t_out += delay;
@@ -236,10 +247,7 @@ EventResult Coordinator::robotFault(RobotId robot, Time now) {
     throw std::invalid_argument("[Coordinator::robotFault] robot " + std::to_string(robot) +
                                 " is already faulted");
   }
-  s.advance(now, "robotFault");
-  EventContext cx = EventContext::event(now);
-  cx.result.event = s.text.faultEvent(robot, now);
-  cx.result.time = now;
+  EventContext cx = startEvent(s, now, "robotFault", s.text.faultEvent(robot, now));
   Cascade(s).fault(x, cx);
   return std::move(cx.result);
 }
@@ -251,10 +259,7 @@ EventResult Coordinator::faultCleared(RobotId robot, Time now) {
     throw std::invalid_argument("[Coordinator::faultCleared] robot " + std::to_string(robot) +
                                 " is not faulted");
   }
-  s.advance(now, "faultCleared");
-  EventContext cx = EventContext::event(now);
-  cx.result.event = s.text.faultClearedEvent(robot, now);
-  cx.result.time = now;
+  EventContext cx = startEvent(s, now, "faultCleared", s.text.faultClearedEvent(robot, now));
   Cascade cascade(s);
   s.table.removeClosures(robot);
   // The robot, then those stranded behind it, in the order they stand.
@@ -287,6 +292,87 @@ EventResult Coordinator::advanceHorizon(Time now) {
   return std::move(cx.result);
 }
 
+namespace {
+
+/// The classic route of a new task. @throw std::invalid_argument when the track joins none
+std::vector<StationIndex> taskRoute(const internal::FleetState& s, const Request& request) {
+  const auto classic = s.dijkstra->fastest(request.start, request.goal);
+  if (!classic) {
+    throw std::invalid_argument("[Coordinator::addRequest] no route from station " + s.sid(request.start) +
+                                " to " + s.sid(request.goal));
+  }
+  return classic.stations;
+}
+
+/// A robot parked at the request's start sets off again: the parked window
+/// becomes a pass, the itinerary goes on. @throw std::invalid_argument as addRequest()
+void setOffAgain(internal::FleetState& s, RobotRecord& r, const Request& request, Time release,
+                 EventContext& cx) {
+  const auto& visits = r.itinerary.visits;
+  if (r.status != RobotStatus::Planned || visits.empty() || visits.back().t_out != kInfiniteTime ||
+      visits.back().station != request.start) {
+    throw std::invalid_argument("[Coordinator::addRequest] robot " + std::to_string(request.robot) +
+                                " is not parked at station " + s.sid(request.start));
+  }
+  if (r.itinerary.arrival > release) {
+    throw std::invalid_argument("[Coordinator::addRequest] robot " + std::to_string(request.robot) +
+                                " is still underway at " + formatTime(release) + " s");
+  }
+  RobotChange change;
+  change.robot = request.robot;
+  change.what = RobotChange::What::Added;
+  change.strategy = Strategy::Initial;
+  change.arrival_before = r.itinerary.arrival;
+  change.why = s.text.newTaskChange(request.start);
+  Request continued = request;
+  continued.release_time = release;
+  r.request = continued;
+  r.priority = continued.priority;
+  r.late_station = kNoStation;
+  Anchor anchor;
+  anchor.prefix.assign(visits.begin(), visits.end() - 1);
+  anchor.station = request.start;
+  anchor.t_in = visits.back().t_in;
+  anchor.earliest_departure = release;
+  anchor.release = release;
+  const timing::Itinerary tentative = s.unobstructed(r, anchor, taskRoute(s, request));
+  // The plan runs from its anchor; the earlier past stays in the prefix.
+  r.strategy = Strategy::Initial;
+  Cascade(s).applyTentative(r, tentative, cx, s.text.newTaskHappened());
+  change.arrival_after = s.robots.at(request.robot).itinerary.arrival;
+  cx.result.changes.insert(cx.result.changes.begin(), change);
+}
+
+/// A new robot appears at the request's start. @throw std::invalid_argument as addRequest()
+void appear(internal::FleetState& s, const Request& request, Time release, EventContext& cx) {
+  const auto route = taskRoute(s, request);
+  const auto permanent = s.table.permanentHold(request.start);
+  if (permanent && permanent->t_in <= release) {
+    throw std::invalid_argument("[Coordinator::addRequest] station " + s.sid(request.start) +
+                                " is taken by robot " + std::to_string(permanent->robot));
+  }
+  RobotRecord r;
+  r.request = request;
+  r.request.release_time = release;
+  r.priority = request.priority;
+  r.intended_route = route;
+  auto& inserted = s.robots.emplace(request.robot, std::move(r)).first->second;
+  const timing::Itinerary tentative = s.unobstructed(inserted, s.startAnchor(inserted), route);
+  RobotChange change;
+  change.robot = request.robot;
+  change.what = RobotChange::What::Added;
+  change.strategy = Strategy::Initial;
+  change.why = s.text.appearsChange(request.start, release);
+  change.arrival_before = kInfiniteTime;
+  cx.result.changes.push_back(change);
+  Cascade(s).applyTentative(inserted, tentative, cx, s.text.addedHappened());
+  for (RobotChange& c : cx.result.changes) {
+    if (c.robot == request.robot) c.arrival_after = inserted.itinerary.arrival;
+  }
+}
+
+}  // namespace
+
 EventResult Coordinator::addRequest(const Request& request, Time now) {
   State& s = *state_;
   if (request.start >= s.map->stationCount() || request.goal >= s.map->stationCount()) {
@@ -295,94 +381,24 @@ EventResult Coordinator::addRequest(const Request& request, Time now) {
   if (request.priority < 1 || !std::isfinite(request.release_time)) {
     throw std::invalid_argument("[Coordinator::addRequest] priority must be >= 1, release finite");
   }
-  s.advance(now, "addRequest");
+  EventContext cx =
+      startEvent(s, now, "addRequest", s.text.requestEvent(request.robot, request.start, request.goal, now));
   s.ensurePlanner();
-  EventContext cx = EventContext::event(now);
-  EventResult& result = cx.result;
-  result.event = s.text.requestEvent(request.robot, request.start, request.goal, now);
-  result.time = now;
   const Time release = std::max(now, request.release_time);
   const auto existing = s.robots.find(request.robot);
-  timing::Itinerary tentative;
-  RobotChange change;
-  change.robot = request.robot;
-  change.what = RobotChange::What::Added;
-  change.strategy = Strategy::Initial;
   if (existing != s.robots.end()) {
-    RobotRecord& r = existing->second;
-    const auto& visits = r.itinerary.visits;
-    if (r.status != RobotStatus::Planned || visits.empty() ||
-        visits.back().t_out != kInfiniteTime || visits.back().station != request.start) {
-      throw std::invalid_argument("[Coordinator::addRequest] robot " + std::to_string(request.robot) +
-                                  " is not parked at station " + s.sid(request.start));
-    }
-    if (r.itinerary.arrival > release) {
-      throw std::invalid_argument("[Coordinator::addRequest] robot " + std::to_string(request.robot) +
-                                  " is still underway at " + formatTime(release) + " s");
-    }
-    change.arrival_before = r.itinerary.arrival;
-    change.why = s.text.newTaskChange(request.start);
-    // It sets off again: the parked window becomes a pass, the itinerary goes on.
-    Request continued = request;
-    continued.release_time = release;
-    r.request = continued;
-    r.priority = continued.priority;
-    r.late_station = kNoStation;
-    Anchor anchor;
-    anchor.prefix.assign(visits.begin(), visits.end() - 1);
-    anchor.station = request.start;
-    anchor.t_in = visits.back().t_in;
-    anchor.earliest_departure = release;
-    anchor.release = release;
-    const auto classic = s.dijkstra->fastest(request.start, request.goal);
-    if (!classic) {
-      throw std::invalid_argument("[Coordinator::addRequest] no route from station " +
-                                  s.sid(request.start) + " to " + s.sid(request.goal));
-    }
-    tentative = s.unobstructed(r, anchor, classic.stations);
-    // The plan runs from its anchor; the earlier past stays in the prefix.
-    r.strategy = Strategy::Initial;
-    Cascade(s).applyTentative(r, tentative, cx, s.text.newTaskHappened());
+    setOffAgain(s, existing->second, request, release, cx);
   } else {
-    const auto classic = s.dijkstra->fastest(request.start, request.goal);
-    if (!classic) {
-      throw std::invalid_argument("[Coordinator::addRequest] no route from station " +
-                                  s.sid(request.start) + " to " + s.sid(request.goal));
-    }
-    const auto permanent = s.table.permanentHold(request.start);
-    if (permanent && permanent->t_in <= release) {
-      throw std::invalid_argument("[Coordinator::addRequest] station " + s.sid(request.start) +
-                                  " is taken by robot " + std::to_string(permanent->robot));
-    }
-    RobotRecord r;
-    r.request = request;
-    r.request.release_time = release;
-    r.priority = request.priority;
-    r.intended_route = classic.stations;
-    auto& inserted = s.robots.emplace(request.robot, std::move(r)).first->second;
-    tentative = s.unobstructed(inserted, s.startAnchor(inserted), classic.stations);
-    change.why = s.text.appearsChange(request.start, release);
-    change.arrival_before = kInfiniteTime;
-    result.changes.push_back(change);
-    Cascade(s).applyTentative(inserted, tentative, cx, s.text.addedHappened());
-    for (RobotChange& c : result.changes) {
-      if (c.robot == request.robot) c.arrival_after = inserted.itinerary.arrival;
-    }
-    return std::move(cx.result);
+    appear(s, request, release, cx);
   }
-  change.arrival_after = s.robots.at(request.robot).itinerary.arrival;
-  result.changes.insert(result.changes.begin(), change);
   return std::move(cx.result);
 }
 
 EventResult Coordinator::removeRobot(RobotId robot, Time now) {
   State& s = *state_;
   RobotRecord& x = s.record(robot, "removeRobot");
-  s.advance(now, "removeRobot");
-  EventContext cx = EventContext::event(now);
+  EventContext cx = startEvent(s, now, "removeRobot", s.text.removedEvent(robot, now));
   EventResult& result = cx.result;
-  result.event = s.text.removedEvent(robot, now);
-  result.time = now;
   RobotChange change;
   change.robot = robot;
   change.what = RobotChange::What::Removed;

@@ -726,16 +726,10 @@ void Cascade::rollWindow(EventContext& cx) {
 /// on open track it drives into the station ahead once that is free (still
 /// stranded if it is held for good), then it is re-coordinated from there;
 /// with no plan it stands and those it blocks go around it.
-void Cascade::resume(RobotRecord& r, EventContext& cx, const std::string& reason, bool own) {
-  const RobotId id = r.request.robot;
+std::optional<Anchor> Cascade::resumeFrom(RobotRecord& r, std::vector<StationIndex>& route, const std::string& reason,
+                                          EventContext& cx) {
   const Time now = cx.time();
-  r.priority = r.request.priority;
-  r.status = RobotStatus::Planned;
-  r.stranded_by = -1;
-  f_.table.release(id);
-  const Time arrival_before = kInfiniteTime;  // stopped: no arrival while faulted
   Anchor anchor;
-  std::vector<StationIndex> route = r.intended_route;
   if (!r.stopped_on_segment) {
     const Position p = f_.position(r, now);
     anchor = p.anchor;
@@ -746,35 +740,49 @@ void Cascade::resume(RobotRecord& r, EventContext& cx, const std::string& reason
     } else {
       route = {anchor.station};
     }
-  } else {
-    // It drives on into the station it was heading for, once that is free;
-    // until its rear is in that zone the segment stays closed for others.
-    // A robot that has stood on the segment through a fault cannot wait
-    // there for a held robot ahead to be retried at the next roll.
-    const auto free_at = f_.firstFreeArrival(r.stop_next, now + r.stop_remaining, r.stop_next == r.request.goal,
-                                             /*held_for_good=*/true);
-    if (!free_at) {
-      const timing::Itinerary piece = r.itinerary;
-      stuckOnSegment(r, piece, r.stop_segment, r.stop_next, r.stop_time, r.stop_closure_from, r.stop_remaining,
-                     reason, cx);
-      return;
-    }
-    const Time arrive = *free_at;
-    timing::Closure rest;
-    rest.resource = timing::Closure::Resource::Segment;
-    rest.index = r.stop_segment;
-    rest.from = r.stop_closure_from;
-    rest.until = arrive + f_.model.bodyLag(timing::PassKind::Straight);
-    rest.cause = id;
-    f_.table.addClosure(rest);
-    r.pieces.push_back(r.itinerary);
-    anchor.station = r.stop_next;
-    anchor.t_in = arrive;
-    anchor.earliest_departure = arrive;
-    anchor.release = r.request.release_time;
-    r.itinerary = f_.holdAt(r, anchor);
-    r.stopped_on_segment = false;
+    return anchor;
   }
+  // It drives on into the station it was heading for, once that is free;
+  // until its rear is in that zone the segment stays closed for others.
+  // A robot that has stood on the segment through a fault cannot wait
+  // there for a held robot ahead to be retried at the next roll.
+  const auto free_at = f_.firstFreeArrival(r.stop_next, now + r.stop_remaining, r.stop_next == r.request.goal,
+                                           /*held_for_good=*/true);
+  if (!free_at) {
+    const timing::Itinerary piece = r.itinerary;
+    stuckOnSegment(r, piece, r.stop_segment, r.stop_next, r.stop_time, r.stop_closure_from, r.stop_remaining,
+                   reason, cx);
+    return std::nullopt;
+  }
+  const Time arrive = *free_at;
+  timing::Closure rest;
+  rest.resource = timing::Closure::Resource::Segment;
+  rest.index = r.stop_segment;
+  rest.from = r.stop_closure_from;
+  rest.until = arrive + f_.model.bodyLag(timing::PassKind::Straight);
+  rest.cause = r.request.robot;
+  f_.table.addClosure(rest);
+  r.pieces.push_back(r.itinerary);
+  anchor.station = r.stop_next;
+  anchor.t_in = arrive;
+  anchor.earliest_departure = arrive;
+  anchor.release = r.request.release_time;
+  r.itinerary = f_.holdAt(r, anchor);
+  r.stopped_on_segment = false;
+  return anchor;
+}
+
+void Cascade::resume(RobotRecord& r, EventContext& cx, const std::string& reason, bool own) {
+  const RobotId id = r.request.robot;
+  r.priority = r.request.priority;
+  r.status = RobotStatus::Planned;
+  r.stranded_by = -1;
+  f_.table.release(id);
+  const Time arrival_before = kInfiniteTime;  // stopped: no arrival while faulted
+  std::vector<StationIndex> route = r.intended_route;
+  const auto from = resumeFrom(r, route, reason, cx);
+  if (!from) return;
+  const Anchor anchor = *from;
   if (route.empty() || route.front() != anchor.station) route = {anchor.station};
   if (route.size() < 2 && anchor.station != r.request.goal) {
     const auto classic = f_.dijkstra->fastest(anchor.station, r.request.goal);

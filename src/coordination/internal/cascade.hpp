@@ -147,6 +147,12 @@ class Cascade {
   void brake(RobotRecord& r, const std::string& why, EventContext& cx);
   void strand(RobotRecord& r, common::RobotId cause, EventContext& cx);
   void retry(RobotRecord& r, EventContext& cx);
+  /// Where a stopped robot carries on from, `route` cut to start there: its
+  /// position (in a zone), or the station ahead once that is free (on open
+  /// track: the rest of the segment stays closed until it is in). nullopt:
+  /// the station ahead is held for good, it stays stuck on the segment.
+  std::optional<Anchor> resumeFrom(RobotRecord& r, std::vector<common::StationIndex>& route,
+                                   const std::string& reason, EventContext& cx);
 
   FleetState& f_;
 };

@@ -102,8 +102,65 @@ planning::TimeWindowPlanner::Options plannerLimits(const CoordinatorOptions& opt
   return limits;
 }
 
-RuleOutcome decide(const RuleContext& cx, const reservation::ReservationTable& table, const RuleQuery& q) {
+namespace {
+
+/// Replanning (ERRATA 12b): the planner from the anchor, its route re-timed
+/// exactly. `waited`: delay waiting's plan when it is feasible (it bounds the
+/// search). Fills `figures` (or the reason it is infeasible or not run).
+/// @return the plan, empty when there is none
+timing::Itinerary replan(const RuleContext& cx, const reservation::ReservationTable& table, const RuleQuery& q,
+                         const timing::Itinerary* waited, StrategyFigures& out) {
   const timing::WindowModel& model = cx.model;
+  const Anchor& anchor = q.anchor;
+  if (!q.may_replan) {
+    out.reason = EventMessages::onlyWait();
+    return {};
+  }
+  if (waited != nullptr) {
+    // No route can arrive before the planner's admissible bound: when delay
+    // waiting already meets it, replanning cannot win (a route at the bound
+    // is also a shortest one, so not even the tie-break), and is not run.
+    const Duration bound = cx.planner.lowerBound(anchor.station, q.goal);
+    const Time earliest = std::max(anchor.t_in + bound,
+                                   anchor.earliest_departure + bound - model.turnPass() - model.straightPass());
+    if (waited->arrival <= earliest + 1e-9) {
+      out.reason = EventMessages::replanNotNeeded();
+      return {};
+    }
+  }
+  planning::Request request = plannerRequest(model, q.robot, q.request_priority, anchor, q.goal);
+  // The planner's times at the anchor are the longest pass's (see
+  // plannerRequest()); the exact re-timing below takes that slack back.
+  Duration slack = 0.0;
+  if (!anchor.prefix.empty()) {
+    const Duration longest = std::max(model.straightPass(), model.turnPass());
+    slack = longest - std::min(model.straightPass(), model.turnPass()) +
+            std::max(model.bodyLag(timing::PassKind::Turn), model.bodyLag(timing::PassKind::Straight));
+  }
+  const bool bounded = waited != nullptr && cx.options.bound_replanning_by_delay_waiting;
+  if (bounded) request.deadline = waited->arrival + kTieTolerance + slack;
+  const auto planned = cx.planner.plan(request, table, plannerLimits(cx.options));
+  if (planned) {
+    // Exact times for the whole route (the fixed past decides the pass at
+    // the anchor, which the planner sees as a start).
+    const auto timed = scheduleFixedRoute(cx.map, model, table, anchor, planned.itinerary.route(), q.robot,
+                                          q.request_priority, cx.occupancy);
+    if (timed) {
+      out = figures(timed.itinerary);
+      return timed.itinerary;
+    }
+    out.reason = EventMessages::plannerRouteFailed(timed.reason);
+  } else if (bounded && planned.status == planning::PlanStatus::WindowInfeasible) {
+    out.reason = EventMessages::replanBoundedOut();
+  } else {
+    out.reason = EventMessages::plannerFailed(planned.toString(), planned.message);
+  }
+  return {};
+}
+
+}  // namespace
+
+RuleOutcome decide(const RuleContext& cx, const reservation::ReservationTable& table, const RuleQuery& q) {
   const Anchor& anchor = q.anchor;
   RuleOutcome out;
   Decision& d = out.decision;
@@ -123,7 +180,7 @@ RuleOutcome decide(const RuleContext& cx, const reservation::ReservationTable& t
     return out;
   }
   timing::Itinerary waited;
-  const auto dw = scheduleFixedRoute(cx.map, model, table, anchor, q.route, q.robot, q.request_priority,
+  const auto dw = scheduleFixedRoute(cx.map, cx.model, table, anchor, q.route, q.robot, q.request_priority,
                                      cx.occupancy);
   if (dw) {
     waited = dw.itinerary;
@@ -132,60 +189,8 @@ RuleOutcome decide(const RuleContext& cx, const reservation::ReservationTable& t
     d.delay_waiting.reason = dw.reason;
     d.delay_waiting.route = anchor.prefix.empty() ? q.route : q.initial.route();
   }
+  timing::Itinerary replanned = replan(cx, table, q, dw ? &waited : nullptr, d.replanning);
 
-  bool may_replan = q.may_replan;
-  timing::Itinerary replanned;
-  if (!may_replan) {
-    d.replanning.reason = EventMessages::onlyWait();
-  } else if (dw) {
-    // No route can arrive before the planner's admissible bound: when delay
-    // waiting already meets it, replanning cannot win (a route at the bound
-    // is also a shortest one, so not even the tie-break), and is not run.
-    const Duration bound = cx.planner.lowerBound(anchor.station, q.goal);
-    const Time earliest = std::max(anchor.t_in + bound,
-                                   anchor.earliest_departure + bound - model.turnPass() - model.straightPass());
-    if (waited.arrival <= earliest + 1e-9) {
-      may_replan = false;
-      d.replanning.reason = EventMessages::replanNotNeeded();
-    }
-  }
-  planning::Request request = plannerRequest(model, q.robot, q.request_priority, anchor, q.goal);
-  // The planner's times at the anchor are the longest pass's (see
-  // plannerRequest()); the exact re-timing below takes that slack back.
-  Duration slack = 0.0;
-  if (!anchor.prefix.empty()) {
-    const Duration longest = std::max(model.straightPass(), model.turnPass());
-    slack = longest - std::min(model.straightPass(), model.turnPass()) +
-            std::max(model.bodyLag(timing::PassKind::Turn), model.bodyLag(timing::PassKind::Straight));
-  }
-  const bool bounded = dw && cx.options.bound_replanning_by_delay_waiting;
-  if (bounded) request.deadline = waited.arrival + kTieTolerance + slack;
-  const auto planned = may_replan ? cx.planner.plan(request, table, plannerLimits(cx.options))
-                                  : planning::TimeWindowPlanner::Result{};
-  if (!may_replan) {
-    // (the reason is set above)
-  } else if (planned) {
-    // Exact times for the whole route (the fixed past decides the pass at
-    // the anchor, which the planner sees as a start).
-    const auto timed = scheduleFixedRoute(cx.map, model, table, anchor, planned.itinerary.route(), q.robot,
-                                          q.request_priority, cx.occupancy);
-    if (timed) {
-      replanned = timed.itinerary;
-      d.replanning = figures(replanned);
-    } else {
-      d.replanning.reason = EventMessages::plannerRouteFailed(timed.reason);
-    }
-  } else if (bounded && planned.status == planning::PlanStatus::WindowInfeasible) {
-    d.replanning.reason = EventMessages::replanBoundedOut();
-  } else {
-    d.replanning.reason = EventMessages::plannerFailed(planned.toString(), planned.message);
-  }
-
-  if (!may_replan && dw) {
-    d.chosen = Strategy::DelayWaiting;
-    out.plan = std::move(waited);
-    return out;
-  }
   if (d.delay_waiting.feasible && d.replanning.feasible) {
     d.chosen = choose(d.delay_waiting, d.replanning);
   } else if (d.delay_waiting.feasible) {
