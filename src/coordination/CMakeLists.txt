@@ -5,6 +5,7 @@ target_sources(rail_planner_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/scenario_loader.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/types.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/internal/cascade.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/internal/cascade_events.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/internal/coordination_rule.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/internal/event_messages.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/internal/fleet_state.cpp

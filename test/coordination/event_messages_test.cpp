@@ -67,7 +67,8 @@ TEST(EventMessagesTest, PlacesAreNamedByStationIds) {
   segment.index = 1;  // 102-103
   EXPECT_EQ(text.resource(station), "station 103");
   EXPECT_EQ(text.resource(segment), "segment 102-103");
-  EXPECT_EQ(text.faultChange({station, segment}), "broke down; priority 0, station 103, segment 102-103 closed");
+  EXPECT_EQ(text.faultChange({station, segment}),
+            "broke down; priority 0, station 103, segment 102-103 closed");
   EXPECT_EQ(text.crossesFault(segment, 3), "its route crosses segment 102-103, closed by robot 3's fault");
   EXPECT_EQ(text.crossesStranded(station, 4), "its route crosses station 103, where robot 4 is stranded");
 }
@@ -93,8 +94,9 @@ TEST(EventMessagesTest, ReasonsCarryTheEventAndTheCascade) {
   c.robots = {2, 1};
   c.station = 0;
   c.t_begin = 12.0;
-  EXPECT_EQ(text.meetsEventRobot(2, c, 1, text.lateHappened(0)),
-            "occupying conflict with robot 1 at station 101 at 12.0 s with robot 1, which is late at station 101");
+  EXPECT_EQ(
+      text.meetsEventRobot(2, c, 1, text.lateHappened(0)),
+      "occupying conflict with robot 1 at station 101 at 12.0 s with robot 1, which is late at station 101");
   EXPECT_EQ(text.yieldsToEventRobot(2, c, 1, text.addedHappened()),
             "occupying conflict with robot 1 at station 101 at 12.0 s with robot 1, which was just added and "
             "has the higher priority");
@@ -105,15 +107,18 @@ TEST(EventMessagesTest, ReasonsCarryTheEventAndTheCascade) {
                                "it is committed to");
   EXPECT_EQ(text.withinWindow(2, c),
             "occupying conflict with robot 1 at station 101 at 12.0 s, now within the planning window");
-  EXPECT_EQ(text.standsInTheWay(5, 1, true), "robot 5 has no feasible plan and stands at station 102 on its route");
+  EXPECT_EQ(text.standsInTheWay(5, 1, true),
+            "robot 5 has no feasible plan and stands at station 102 on its route");
   EXPECT_EQ(text.standsInTheWay(5, 1, false), "robot 5 has no feasible plan and stands at station 102");
   EXPECT_EQ(text.held("why", "dw", "rp", false, 1),
             "why; no feasible plan (delay waiting: dw; replanning: rp), it stands at station 102");
   EXPECT_EQ(text.held("why", "dw", "rp", true, 2),
             "why; no feasible plan (delay waiting: dw; replanning: rp), it clears the way to station 103 and "
             "waits there");
-  EXPECT_EQ(text.carriesOn("its fault was cleared", true, 1), "its fault was cleared; it carries on from station 102");
-  EXPECT_EQ(text.carriesOn("robot 3's fault was cleared", false, 1), "robot 3's fault was cleared; it carries on");
+  EXPECT_EQ(text.carriesOn("its fault was cleared", true, 1),
+            "its fault was cleared; it carries on from station 102");
+  EXPECT_EQ(text.carriesOn("robot 3's fault was cleared", false, 1),
+            "robot 3's fault was cleared; it carries on");
   EXPECT_EQ(text.faultOfOtherCleared(3), "robot 3's fault was cleared");
   EXPECT_EQ(text.stoppedOnSegment(4, 0, 1), "robot 4 has stopped on segment 101-102");
   EXPECT_EQ(text.stuckOnSegment("why", 2), "why; station 103 ahead is held for good, it stays on the segment");

@@ -24,6 +24,11 @@ struct Work {
   std::string why;
   Conflict trigger;
   bool has_trigger = false;
+
+  /// A reason without a conflict (e.g. closed track).
+  static Work because(std::string why);
+  /// A reason and the conflict that triggered it (Decision::trigger).
+  static Work triggeredBy(std::string why, const Conflict& trigger);
 };
 
 /// One coordinate() or event call as it goes through the cascade: its time,
@@ -136,8 +141,8 @@ class Cascade {
   void recordChange(EventContext& cx, const RobotRecord& r, RobotChange::What what, const std::string& why,
                     const Decision& decision, common::Time arrival_before) const;
   std::optional<RuleOutcome> decideAgainstHigher(const RobotRecord& r, const Anchor& anchor,
-                                                 const std::vector<common::StationIndex>& route, const Work& work,
-                                                 const std::string& why, EventContext& cx);
+                                                 const std::vector<common::StationIndex>& route,
+                                                 const Work& work, const std::string& why, EventContext& cx);
   void holdRobot(RobotRecord& r, const Anchor& anchor, const std::string& why, const Decision& decision,
                  common::Time arrival_before, EventContext& cx);
   std::optional<timing::Itinerary> evade(const RobotRecord& r, const Anchor& anchor, bool spurs_only);
@@ -147,6 +152,9 @@ class Cascade {
   void brake(RobotRecord& r, const std::string& why, EventContext& cx);
   void strand(RobotRecord& r, common::RobotId cause, EventContext& cx);
   void retry(RobotRecord& r, EventContext& cx);
+  /// A change without a decision (faulted, stranded, stuck): no arrival now.
+  static RobotChange stopChange(common::RobotId robot, RobotChange::What what, std::string why,
+                                common::Time arrival_before);
   /// Where a stopped robot carries on from, `route` cut to start there: its
   /// position (in a zone), or the station ahead once that is free (on open
   /// track: the rest of the segment stays closed until it is in). nullopt:

@@ -47,7 +47,8 @@ bool reachableForGood(const track::TrackMap& map, const reservation::Reservation
     if (c.until != kInfiniteTime) continue;
     auto& list = c.resource == timing::Closure::Resource::Station ? shut_station : shut_segment;
     if (list.empty()) {
-      list.assign(c.resource == timing::Closure::Resource::Station ? map.stationCount() : map.segmentCount(), 0);
+      list.assign(c.resource == timing::Closure::Resource::Station ? map.stationCount() : map.segmentCount(),
+                  0);
     }
     list[c.index] = 1;
     any = true;

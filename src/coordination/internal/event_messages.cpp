@@ -86,7 +86,9 @@ std::string EventMessages::lateChange(StationIndex where, Duration delay) const 
   return "it leaves station " + station(where) + " " + formatTime(delay) + " s later than planned";
 }
 
-std::string EventMessages::lateHappened(StationIndex where) const { return "is late at station " + station(where); }
+std::string EventMessages::lateHappened(StationIndex where) const {
+  return "is late at station " + station(where);
+}
 
 std::string EventMessages::faultChange(const std::vector<timing::Closure>& closed) const {
   std::string list;
