@@ -1,0 +1,132 @@
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "rail_planner/common/types.hpp"
+#include "rail_planner/track/track_map.hpp"
+
+namespace rail_planner::planning {
+
+/// How ConfigSpaceSolver::solve() ended (an outcome, not an error).
+enum class ConfigSpaceStatus {
+  Solved,       ///< every robot reaches its goal in the step plan
+  NoSolution,   ///< proven: no sequence of legal steps gets everyone to the goals
+                ///< (a goal unreachable, or the whole configuration space searched)
+  StepLimit,    ///< PIBT alone (incomplete) reached its step limit short of the goals
+  Timeout,      ///< the time limit was reached first
+  Interrupted   ///< the interrupt flag was raised
+};
+
+/// "solved", "no_solution", "step_limit", "timeout", "interrupted".
+const char* toString(ConfigSpaceStatus status);
+
+/// Which configuration-space search to run.
+enum class ConfigSpaceAlgorithm {
+  /// PIBT alone: one greedy step after the other (fast, incomplete: it can
+  /// circle or stall where the track is a single lane).
+  Pibt,
+  /// LaCAM: a depth-first search over fleet configurations whose successors
+  /// PIBT generates lazily under growing constraints; complete (finds a plan
+  /// whenever one exists, given time; reports NoSolution when none exists).
+  Lacam
+};
+
+/// Limits and the seed of ConfigSpaceSolver::solve().
+struct ConfigSpaceOptions {
+  ConfigSpaceAlgorithm algorithm = ConfigSpaceAlgorithm::Lacam;
+  double time_limit_s = 10.0;                         ///< wall clock for the call
+  const std::atomic<bool>* interrupt_flag = nullptr;  ///< polled; true stops the search
+  std::uint64_t seed = 1;                             ///< same seed, same plan
+  /// Pibt only: steps before giving up with StepLimit (0: 4 × stations + 100).
+  std::size_t max_steps = 0;
+};
+
+/**
+ * A plan in discrete steps: configurations[t][i] is robot i's station after
+ * t steps (configurations[0] = the starts, the last = the goals). Between two
+ * consecutive configurations each robot stays or moves to a neighbour.
+ */
+struct StepPlan {
+  std::vector<std::vector<common::StationIndex>> configurations;
+
+  std::size_t steps() const { return configurations.empty() ? 0 : configurations.size() - 1; }
+  /// Robot i's station after each step.
+  std::vector<common::StationIndex> path(std::size_t robot) const;
+  /// Σ over robots of the step after which it stays at its goal for good.
+  std::size_t sumOfCosts() const;
+};
+
+/// The outcome of one solve.
+struct ConfigSpaceResult {
+  ConfigSpaceStatus status = ConfigSpaceStatus::NoSolution;
+  StepPlan plan;               ///< on Solved; empty otherwise
+  std::size_t nodes = 0;       ///< configurations generated (high-level nodes; PIBT: steps)
+  std::size_t pibt_calls = 0;  ///< configuration generator runs
+  double runtime_s = 0.0;
+  std::string message;         ///< why, for anything but Solved
+
+  explicit operator bool() const { return status == ConfigSpaceStatus::Solved; }
+};
+
+/**
+ * A configuration-space solver for the track: PIBT (priority inheritance with
+ * backtracking) inside LaCAM (a lazy search over fleet configurations).
+ *
+ * The step rules are the rail's, on the stations of the track graph (in MAPF
+ * mode the grid cells): one robot per station after each step; no two robots
+ * swap over one segment (head-on); a robot may follow another into the
+ * station it leaves in the same step, but no closed ring of robots all
+ * moving at once (a ring would need every one of them on open track at the
+ * same instant, which the pass order of the timed plan cannot express).
+ * Segment capacity holds trivially (one traversal per segment and step); the
+ * timing (config_space_timing.hpp) keeps capacity and FIFO in continuous
+ * time. Parked robots (the `parked` stations) hold their stations for the
+ * whole plan: nobody passes them.
+ *
+ * PIBT: robots in priority order each take the free neighbour (or their
+ * station) nearest their goal; one that wants a station where another stands
+ * pushes it (the pushed robot inherits the priority and must move away, or
+ * the pusher tries its next choice). LaCAM: each configuration keeps a queue
+ * of constraints ("robot i goes to v") that it grows breadth-first one robot
+ * at a time; each visit of a configuration takes the next constraint and lets
+ * PIBT complete the rest, so a greedy step that fails is followed by the
+ * others (Okumura, AAAI 2023). Priorities: robots not at their goal rise by
+ * one per step (ties by initial distance).
+ *
+ * Deterministic for a seed. Not thread-safe; the map must outlive the solver.
+ */
+class ConfigSpaceSolver {
+ public:
+  /**
+   * @param map the track (stations = vertices, segments = edges)
+   * @param parked stations held by parked robots for the whole plan
+   * @throw std::out_of_range on a parked station outside the map
+   */
+  explicit ConfigSpaceSolver(const track::TrackMap& map,
+                             std::vector<common::StationIndex> parked = {});
+
+  /**
+   * Finds a step plan from the starts to the goals.
+   * @param starts one station per robot, distinct
+   * @param goals one station per robot, distinct
+   * @param options algorithm, limits, seed
+   * @return the step plan, or the status saying why there is none
+   * @throw std::invalid_argument on different sizes, a station outside the map,
+   *        shared starts or goals, or a start or goal on a parked station
+   */
+  ConfigSpaceResult solve(const std::vector<common::StationIndex>& starts,
+                          const std::vector<common::StationIndex>& goals,
+                          const ConfigSpaceOptions& options = {}) const;
+
+  const track::TrackMap& map() const { return *map_; }
+
+ private:
+  const track::TrackMap* map_;
+  std::vector<std::uint8_t> parked_;  ///< per station: 1 when a parked robot holds it
+};
+
+}  // namespace rail_planner::planning

@@ -1,0 +1,175 @@
+#include "planning/internal/config_space_pibt.hpp"
+
+#include <algorithm>
+#include <array>
+#include <deque>
+
+namespace rail_planner::planning::internal {
+
+using common::StationIndex;
+
+StepGraph::StepGraph(const track::TrackMap& map, const std::vector<std::uint8_t>& parked)
+    : blocked_(map.stationCount(), 0) {
+  for (std::size_t v = 0; v < parked.size() && v < blocked_.size(); ++v) blocked_[v] = parked[v];
+  offsets_.reserve(map.stationCount() + 1);
+  offsets_.push_back(0);
+  for (StationIndex v = 0; v < map.stationCount(); ++v) {
+    if (!blocked_[v]) {
+      for (const track::Adjacent& adjacent : map.neighbours(v)) {
+        if (!blocked_[adjacent.station]) neighbours_.push_back(adjacent.station);
+      }
+    }
+    offsets_.push_back(static_cast<std::uint32_t>(neighbours_.size()));
+  }
+}
+
+std::vector<std::uint32_t> StepGraph::distancesTo(StationIndex goal) const {
+  std::vector<std::uint32_t> distance(size(), kUnreachable);
+  if (blocked(goal)) return distance;
+  std::vector<StationIndex> queue;
+  queue.reserve(size());
+  distance[goal] = 0;
+  queue.push_back(goal);
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const StationIndex v = queue[head];
+    for (const StationIndex* u = begin(v); u != end(v); ++u) {
+      if (distance[*u] != kUnreachable) continue;
+      distance[*u] = distance[v] + 1;
+      queue.push_back(*u);
+    }
+  }
+  return distance;
+}
+
+PibtGenerator::PibtGenerator(const StepGraph& graph,
+                             const std::vector<std::vector<std::uint32_t>>& distances)
+    : graph_(graph),
+      distances_(distances),
+      occupied_now_(graph.size(), kNoRobot),
+      occupied_next_(graph.size(), kNoRobot) {}
+
+bool PibtGenerator::closesRing(std::uint32_t robot, StationIndex target) const {
+  // Follow the robots that already move on from `target`; back at the robot's
+  // own station means a ring of simultaneous moves.
+  const std::vector<StationIndex>& from = *from_;
+  const std::vector<StationIndex>& to = *to_;
+  StationIndex x = target;
+  for (std::size_t hops = 0; hops <= from.size(); ++hops) {
+    const std::uint32_t k = occupied_now_[x];
+    if (k == kNoRobot || k == robot || to[k] == common::kNoStation || to[k] == x) return false;
+    x = to[k];
+    if (x == from[robot]) return true;
+  }
+  return true;  // cannot happen (each robot has one move); be safe
+}
+
+bool PibtGenerator::assign(std::uint32_t robot, StationIndex target) {
+  // The rules for a fixed move (a constraint).
+  const std::vector<StationIndex>& from = *from_;
+  std::vector<StationIndex>& to = *to_;
+  if (occupied_next_[target] != kNoRobot) return false;
+  if (target != from[robot]) {
+    const std::uint32_t k = occupied_now_[target];
+    if (k != kNoRobot && to[k] == from[robot]) return false;  // swap
+    if (closesRing(robot, target)) return false;
+  }
+  occupied_next_[target] = robot;
+  touched_.push_back(target);
+  to[robot] = target;
+  return true;
+}
+
+bool PibtGenerator::place(std::uint32_t robot, std::uint32_t pusher) {
+  if (failed_) return false;
+  const std::vector<StationIndex>& from = *from_;
+  std::vector<StationIndex>& to = *to_;
+  const StationIndex here = from[robot];
+  const std::vector<std::uint32_t>& distance = distances_[robot];
+
+  // Candidates: the neighbours and staying, nearest the goal first; at equal
+  // distance a free station before an occupied one, then at random.
+  struct Candidate {
+    StationIndex station;
+    std::uint64_t key;
+  };
+  std::array<Candidate, 16> small{};
+  std::vector<Candidate> large;
+  const std::size_t count = graph_.degree(here) + 1;
+  Candidate* candidates = small.data();
+  if (count > small.size()) {
+    large.resize(count);
+    candidates = large.data();
+  }
+  std::size_t n = 0;
+  const auto add = [&](StationIndex v) {
+    const std::uint64_t occupied = occupied_now_[v] != kNoRobot && occupied_now_[v] != robot ? 1 : 0;
+    const std::uint64_t tie = (*random_)() & 0xffffu;
+    candidates[n++] = {v, (static_cast<std::uint64_t>(distance[v]) << 17) | (occupied << 16) | tie};
+  };
+  for (const StationIndex* v = graph_.begin(here); v != graph_.end(here); ++v) add(*v);
+  add(here);
+  std::sort(candidates, candidates + n,
+            [](const Candidate& a, const Candidate& b) { return a.key < b.key; });
+
+  for (std::size_t c = 0; c < n; ++c) {
+    const StationIndex u = candidates[c].station;
+    if (occupied_next_[u] != kNoRobot) continue;
+    if (pusher != kNoRobot && u == from[pusher]) continue;  // no swap with the pusher
+    const std::uint32_t k = occupied_now_[u];
+    if (u != here) {
+      if (k != kNoRobot && to[k] == here) continue;  // no swap with a robot already placed
+      if (closesRing(robot, u)) continue;
+    }
+    occupied_next_[u] = robot;
+    to[robot] = u;
+    touched_.push_back(u);
+    if (k != kNoRobot && k != robot && to[k] == common::kNoStation) {
+      const bool moved = place(k, robot);
+      if (failed_) return false;
+      if (!moved) continue;  // it could not make way: next choice
+    }
+    return true;
+  }
+  // No choice works: stay, unless someone who cannot yield comes here.
+  if (occupied_next_[here] != kNoRobot && occupied_next_[here] != pusher) failed_ = true;
+  occupied_next_[here] = robot;
+  touched_.push_back(here);
+  to[robot] = here;
+  return false;
+}
+
+bool PibtGenerator::generate(const std::vector<StationIndex>& from,
+                             const std::vector<std::uint32_t>& order,
+                             const std::vector<StepConstraint>& constraints,
+                             std::mt19937_64& random, std::vector<StationIndex>& to) {
+  from_ = &from;
+  to_ = &to;
+  random_ = &random;
+  failed_ = false;
+  to.assign(from.size(), common::kNoStation);
+  for (std::uint32_t i = 0; i < from.size(); ++i) occupied_now_[from[i]] = i;
+  bool ok = true;
+  for (const StepConstraint& constraint : constraints) {
+    if (!assign(constraint.robot, constraint.station)) {
+      ok = false;
+      break;
+    }
+  }
+  if (ok) {
+    for (const std::uint32_t robot : order) {
+      if (to[robot] != common::kNoStation) continue;
+      place(robot, kNoRobot);
+      if (failed_) {
+        ok = false;
+        break;
+      }
+    }
+  }
+  // Clean the per-station tables for the next call.
+  for (const StationIndex v : from) occupied_now_[v] = kNoRobot;
+  for (const StationIndex v : touched_) occupied_next_[v] = kNoRobot;
+  touched_.clear();
+  return ok;
+}
+
+}  // namespace rail_planner::planning::internal

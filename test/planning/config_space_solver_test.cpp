@@ -1,0 +1,229 @@
+#include "rail_planner/planning/config_space_solver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <stdexcept>
+
+#include "config_space_test_support.hpp"
+#include "rail_planner/planning/mapf_mode.hpp"
+#include "test_helpers.hpp"
+
+namespace rail_planner::planning {
+namespace {
+
+using test::bruteForceSolvable;
+using test::gridFromRows;
+using test::stepRuleViolations;
+
+ConfigSpaceOptions lacam(std::uint64_t seed = 1) {
+  ConfigSpaceOptions options;
+  options.algorithm = ConfigSpaceAlgorithm::Lacam;
+  options.seed = seed;
+  options.time_limit_s = 60.0;
+  return options;
+}
+
+void expectSolvedAndLegal(const track::TrackMap& map, const test::Instance& instance,
+                          const ConfigSpaceOptions& options) {
+  const ConfigSpaceSolver solver(map);
+  const ConfigSpaceResult result = solver.solve(instance.starts, instance.goals, options);
+  ASSERT_EQ(result.status, ConfigSpaceStatus::Solved) << result.message;
+  const auto problems = stepRuleViolations(map, result.plan, instance.starts, instance.goals);
+  EXPECT_TRUE(problems.empty()) << problems.front();
+  EXPECT_GT(result.pibt_calls, 0u);
+}
+
+TEST(ConfigSpaceSolverTest, LacamSolvesRandomGrids) {
+  for (std::uint32_t seed = 1; seed <= 6; ++seed) {
+    const auto grid = test::randomGrid(seed, 16, 16, 0.2);
+    const auto instance = test::randomInstance(grid.track, 40, seed);
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    expectSolvedAndLegal(grid.track, instance, lacam(seed));
+  }
+}
+
+TEST(ConfigSpaceSolverTest, PibtAloneSolvesAnOpenGrid) {
+  const auto grid = test::randomGrid(3, 20, 20, 0.0);
+  const auto instance = test::randomInstance(grid.track, 30, 3);
+  ConfigSpaceOptions options;
+  options.algorithm = ConfigSpaceAlgorithm::Pibt;
+  expectSolvedAndLegal(grid.track, instance, options);
+}
+
+TEST(ConfigSpaceSolverTest, LacamSolvesRingsWithSpursFullOfRobots) {
+  // A single-lane ring with spurs: robots pass each other only in spurs.
+  const track::TrackMap ring = test::ringWithSpurs(24, 3);
+  for (std::uint32_t seed = 1; seed <= 5; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    expectSolvedAndLegal(ring, test::randomInstance(ring, 12, seed), lacam(seed));
+  }
+}
+
+// A single lane with one siding in the middle: two robots stand at the ends
+// and must trade places; three more stand in the lane.
+const std::vector<std::string> kLaneWithSiding = {
+    "@@@@.@@@@",
+    ".........",
+};
+
+TEST(ConfigSpaceSolverTest, SolvesALaneWherePrioritizedPlanningFails) {
+  const auto grid = gridFromRows(kLaneWithSiding);
+  const auto at = [&](int x, int y) { return *grid.stationAt(x, y); };
+  test::Instance instance;
+  instance.starts = {at(0, 1), at(8, 1)};
+  instance.goals = {at(8, 1), at(0, 1)};
+  // Prioritized planning (the MAPF mode, lazy starts, restarts) gives up here.
+  std::vector<track::ScenarioAgent> agents(2);
+  agents[0].start = {0, 1};
+  agents[0].goal = {8, 1};
+  agents[1].start = {8, 1};
+  agents[1].goal = {0, 1};
+  MapfOptions prioritized;
+  prioritized.time_limit_s = 5.0;
+  prioritized.max_restarts = 10;
+  EXPECT_FALSE(solveMapf(grid, agents, prioritized).solved);
+  expectSolvedAndLegal(grid.track, instance, lacam());
+}
+
+TEST(ConfigSpaceSolverTest, AgreesWithBruteForceOnSmallTracks) {
+  // Small rings with spurs and lanes, 2-3 robots anywhere: solved exactly when
+  // the exhaustive search says a plan exists, NoSolution otherwise.
+  std::size_t solvable = 0;
+  std::size_t unsolvable = 0;
+  const std::vector<track::TrackMap> maps = {
+      test::ringWithSpurs(5, 5), test::ringWithSpurs(6, 3), test::ringWithSpurs(4, 2),
+      gridFromRows({"@.@", "...", "@.@"}).track, gridFromRows({"....", ".@@."}).track,
+      gridFromRows({"@.@@", "...."}).track};
+  for (std::size_t m = 0; m < maps.size(); ++m) {
+    const track::TrackMap& map = maps[m];
+    for (std::uint32_t seed = 1; seed <= 12; ++seed) {
+      const std::size_t robots = 2 + seed % 2;
+      if (map.stationCount() < robots + 1) continue;
+      const auto instance = test::randomInstance(map, robots, seed * 31 + static_cast<std::uint32_t>(m));
+      const bool expected = bruteForceSolvable(map, instance.starts, instance.goals);
+      const ConfigSpaceResult result = ConfigSpaceSolver(map).solve(instance.starts, instance.goals, lacam(seed));
+      SCOPED_TRACE("map " + std::to_string(m) + " seed " + std::to_string(seed));
+      if (expected) {
+        ++solvable;
+        ASSERT_EQ(result.status, ConfigSpaceStatus::Solved) << result.message;
+        const auto problems = stepRuleViolations(map, result.plan, instance.starts, instance.goals);
+        EXPECT_TRUE(problems.empty()) << problems.front();
+      } else {
+        ++unsolvable;
+        EXPECT_EQ(result.status, ConfigSpaceStatus::NoSolution);
+        EXPECT_FALSE(result.message.empty());
+        EXPECT_TRUE(result.plan.configurations.empty());
+      }
+    }
+  }
+  EXPECT_GT(solvable, 10u);
+  EXPECT_GT(unsolvable, 0u);  // the set holds both kinds
+}
+
+TEST(ConfigSpaceSolverTest, TwoRobotsSwappingOnTwoCellsHaveNoSolution) {
+  const auto grid = gridFromRows({".."});
+  const ConfigSpaceResult result = ConfigSpaceSolver(grid.track).solve({0, 1}, {1, 0}, lacam());
+  EXPECT_EQ(result.status, ConfigSpaceStatus::NoSolution);
+  EXPECT_STREQ(toString(result.status), "no_solution");
+}
+
+TEST(ConfigSpaceSolverTest, ToyInfeasibleInstanceFromTheBenchmarkHasNoSolution) {
+  RAIL_PLANNER_REQUIRE_SHARED(map_path, "mapf/toy/2x1.map");
+  RAIL_PLANNER_REQUIRE_SHARED(scen_path, "mapf/toy/2x1.scen");
+  const auto grid = track::loadMovingAiMap(map_path, 1.0);
+  const auto agents = track::loadMovingAiScenario(scen_path, 2);
+  std::vector<common::StationIndex> starts;
+  std::vector<common::StationIndex> goals;
+  for (const auto& agent : agents) {
+    starts.push_back(*grid.stationAt(agent.start.x, agent.start.y));
+    goals.push_back(*grid.stationAt(agent.goal.x, agent.goal.y));
+  }
+  EXPECT_EQ(ConfigSpaceSolver(grid.track).solve(starts, goals, lacam()).status,
+            ConfigSpaceStatus::NoSolution);
+}
+
+TEST(ConfigSpaceSolverTest, UnreachableGoalIsNoSolutionNamingTheRobot) {
+  const auto grid = gridFromRows({"..@.."});
+  const ConfigSpaceResult result =
+      ConfigSpaceSolver(grid.track).solve({*grid.stationAt(0, 0), *grid.stationAt(4, 0)},
+                                          {*grid.stationAt(1, 0), *grid.stationAt(0, 0)}, lacam());
+  EXPECT_EQ(result.status, ConfigSpaceStatus::NoSolution);
+  EXPECT_NE(result.message.find("robot 1"), std::string::npos) << result.message;
+}
+
+TEST(ConfigSpaceSolverTest, ParkedRobotsHoldTheirStations) {
+  // The only way from one end to the other passes a parked robot: no plan;
+  // with the siding free of it, there is one that never enters its station.
+  const auto grid = gridFromRows(kLaneWithSiding);
+  const auto at = [&](int x, int y) { return *grid.stationAt(x, y); };
+  EXPECT_EQ(ConfigSpaceSolver(grid.track, {at(6, 1)}).solve({at(0, 1)}, {at(8, 1)}, lacam()).status,
+            ConfigSpaceStatus::NoSolution);
+  const ConfigSpaceSolver solver(grid.track, {at(4, 0)});
+  const ConfigSpaceResult result = solver.solve({at(0, 1), at(8, 1)}, {at(7, 1), at(1, 1)}, lacam());
+  EXPECT_EQ(result.status, ConfigSpaceStatus::NoSolution);  // the siding is taken: they cannot pass
+  const ConfigSpaceResult ok = solver.solve({at(0, 1)}, {at(8, 1)}, lacam());
+  ASSERT_EQ(ok.status, ConfigSpaceStatus::Solved);
+  for (const auto& q : ok.plan.configurations) EXPECT_NE(q[0], at(4, 0));
+}
+
+TEST(ConfigSpaceSolverTest, SameSeedSamePlan) {
+  const auto grid = test::randomGrid(11, 16, 16, 0.25);
+  const auto instance = test::randomInstance(grid.track, 50, 11);
+  const ConfigSpaceSolver solver(grid.track);
+  const auto a = solver.solve(instance.starts, instance.goals, lacam(7));
+  const auto b = solver.solve(instance.starts, instance.goals, lacam(7));
+  ASSERT_EQ(a.status, ConfigSpaceStatus::Solved);
+  EXPECT_EQ(a.plan.configurations, b.plan.configurations);
+  EXPECT_EQ(a.nodes, b.nodes);
+  EXPECT_EQ(a.pibt_calls, b.pibt_calls);
+}
+
+TEST(ConfigSpaceSolverTest, InterruptAndTimeLimitStopCleanly) {
+  const auto grid = test::randomGrid(5, 20, 20, 0.2);
+  const auto instance = test::randomInstance(grid.track, 60, 5);
+  const ConfigSpaceSolver solver(grid.track);
+  std::atomic<bool> interrupt{true};
+  ConfigSpaceOptions options = lacam();
+  options.interrupt_flag = &interrupt;
+  const auto interrupted = solver.solve(instance.starts, instance.goals, options);
+  EXPECT_EQ(interrupted.status, ConfigSpaceStatus::Interrupted);
+  EXPECT_TRUE(interrupted.plan.configurations.empty());
+  options.interrupt_flag = nullptr;
+  options.time_limit_s = 0.0;
+  const auto timed_out = solver.solve(instance.starts, instance.goals, options);
+  EXPECT_EQ(timed_out.status, ConfigSpaceStatus::Timeout);
+  EXPECT_STREQ(toString(timed_out.status), "timeout");
+  // The solver is usable again afterwards.
+  EXPECT_EQ(solver.solve(instance.starts, instance.goals, lacam()).status, ConfigSpaceStatus::Solved);
+}
+
+TEST(ConfigSpaceSolverTest, RejectsBadInput) {
+  const auto grid = gridFromRows({"...."});
+  const ConfigSpaceSolver solver(grid.track);
+  EXPECT_THROW(solver.solve({0, 1}, {2}), std::invalid_argument);
+  EXPECT_THROW(solver.solve({0, 0}, {2, 3}), std::invalid_argument);
+  EXPECT_THROW(solver.solve({0, 1}, {2, 2}), std::invalid_argument);
+  EXPECT_THROW(solver.solve({0}, {99}), std::invalid_argument);
+  EXPECT_THROW(ConfigSpaceSolver(grid.track, {42}), std::out_of_range);
+  EXPECT_THROW(ConfigSpaceSolver(grid.track, {1}).solve({1}, {2}), std::invalid_argument);
+}
+
+TEST(ConfigSpaceSolverTest, SolvesTheRailLikeBenchmarkMaps) {
+  for (const std::string name : {"rail_ring", "rail_ladder"}) {
+    RAIL_PLANNER_REQUIRE_SHARED(map_path, "mapf/synthetic/" + name + ".map");
+    RAIL_PLANNER_REQUIRE_SHARED(scen_path, "mapf/synthetic/" + name + "-k30.scen");
+    const auto grid = track::loadMovingAiMap(map_path, 1.0);
+    const auto agents = track::loadMovingAiScenario(scen_path, 30);
+    test::Instance instance;
+    for (const auto& agent : agents) {
+      instance.starts.push_back(*grid.stationAt(agent.start.x, agent.start.y));
+      instance.goals.push_back(*grid.stationAt(agent.goal.x, agent.goal.y));
+    }
+    SCOPED_TRACE(name);
+    expectSolvedAndLegal(grid.track, instance, lacam());
+  }
+}
+
+}  // namespace
+}  // namespace rail_planner::planning
