@@ -14,6 +14,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/session_flags.hpp"
+#include "rail_planner/planning/config_space_fleet.hpp"
 #include "rail_planner/planning/fleet_planner.hpp"
 #include "rail_planner/planning/request_loader.hpp"
 #include "rail_planner/session/fleet_session.hpp"
@@ -33,6 +34,7 @@ struct FleetArguments {
   bool quiet = false;
   std::optional<double> horizon_s;
   track::SessionSettings session;  ///< --late-tolerance, --ahead-tolerance, --call-deadline
+  std::string solver = "auto";
 };
 
 void runFleet(const FleetArguments& args) {
@@ -46,7 +48,8 @@ void runFleet(const FleetArguments& args) {
   options.max_restarts = args.restarts;
   options.unplanned_starts =
       args.lazy_starts ? planning::UnplannedStarts::Lazy : planning::UnplannedStarts::Held;
-  const planning::FleetPlan plan = planner.plan(requests, options);
+  const planning::FleetPlan plan =
+      planning::planFleetWith(planner, requests, options, *planning::parseFleetSolver(args.solver));
 
   // The session adopts the plan as it is (so it could take events next) and
   // writes it.
@@ -121,6 +124,11 @@ void registerFleetCommands(CLI::App& app) {
                     "robots not yet planned do not block their starts (classic prioritized "
                     "planning, repaired when one fails)");
   command->add_flag("--quiet", args->quiet, "print the summary only");
+  command->add_option("--solver", args->solver,
+                      "prioritized, pibt, lacam (configuration-space search, then timed), or auto: "
+                      "prioritized, then lacam on the whole fleet if a robot is left unplanned")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"prioritized", "pibt", "lacam", "auto"}));
   command->add_option("--horizon", args->horizon_s,
                       "the fleet session's rolling-horizon window in seconds for events after the plan "
                       "(overrides the workshop's session.horizon_s; the plan itself is whole)")

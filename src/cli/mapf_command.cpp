@@ -20,6 +20,7 @@
 
 #include "cli/commands.hpp"
 #include "rail_planner/io/plan_status.hpp"
+#include "rail_planner/planning/config_space_fleet.hpp"
 #include "rail_planner/planning/mapf_mode.hpp"
 #include "rail_planner/track/moving_ai_loader.hpp"
 
@@ -34,6 +35,7 @@ struct MapfArguments {
   std::size_t restarts = 100;
   bool hold_starts = false;
   std::string out;
+  std::string solver = "auto";
 };
 
 constexpr const char* kTimeConvention =
@@ -85,7 +87,8 @@ void runMapf(const MapfArguments& args) {
   options.max_restarts = args.restarts;
   options.unplanned_starts =
       args.hold_starts ? planning::UnplannedStarts::Held : planning::UnplannedStarts::Lazy;
-  const planning::MapfResult result = planning::solveMapf(map, agents, options);
+  const planning::MapfResult result =
+      planning::solveMapfWith(map, agents, options, *planning::parseFleetSolver(args.solver));
 
   if (!args.out.empty()) {
     std::ofstream out(args.out);
@@ -137,6 +140,11 @@ void registerMapfCommands(CLI::App& app) {
   command->add_flag("--hold-starts", args->hold_starts,
                     "agents not yet planned block their start cells (the rail fleet's rule)");
   command->add_option("--out", args->out, "write the solution as JSON (see the time convention)");
+  command->add_option("--solver", args->solver,
+                      "prioritized, pibt, lacam (configuration-space search), or auto: prioritized, "
+                      "then lacam within the time left if an agent is left unplanned")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"prioritized", "pibt", "lacam", "auto"}));
   command->callback([args]() { runMapf(*args); });
 }
 

@@ -49,6 +49,19 @@ if(TARGET rail_planner_cli)
     "-DEXPECT_FILE=\"id\": 1,[^}]*\"status\": \"held\",[^}]*\"reason\": \"goal_blocked\",[^}]*\"goal\": 819,")
   rail_planner_cli_test(fleet_bad_requests "fleet|--config|${demo}|--requests|${data}/bad_requests.yaml|--out|${out}/fleet_bad.json" 2
     "-DEXPECT_STDERR=bad_requests.yaml:2:[0-9]+: requests\\[0\\].goal: no station 99999.*bad_requests.yaml:3:[0-9]+: requests\\[1\\].robot: duplicate robot 1")
+  # Robots standing in a single lane in each other's way (issue 15): prioritized
+  # planning leaves some standing; auto (the default) falls back to lacam.
+  set(lane ${data}/lane_workshop.yaml)
+  rail_planner_cli_test(fleet_lane_prioritized "fleet|--config|${lane}|--requests|${data}/lane_requests.yaml|--solver|prioritized|--quiet" 3
+    "-DEXPECT_STDOUT=^[0-2]/3 planned")
+  rail_planner_cli_test(fleet_lane_auto "fleet|--config|${lane}|--requests|${data}/lane_requests.yaml|--out|${out}/fleet_lane.json" 0
+    "-DEXPECT_STDOUT=robot 3 \\(P2\\): 17 -> 13, arrives .*3/3 planned")
+  set_tests_properties(cli.fleet_lane_auto PROPERTIES FIXTURES_SETUP fleet_lane)
+  rail_planner_cli_test(fleet_lane_validates "validate|--config|${lane}|${out}/fleet_lane.json" 0
+    "-DEXPECT_STDOUT=fleet_lane.json: conflict-free: 3 robots")
+  set_tests_properties(cli.fleet_lane_validates PROPERTIES FIXTURES_REQUIRED fleet_lane)
+  rail_planner_cli_test(fleet_bad_solver "fleet|--config|${lane}|--requests|${data}/lane_requests.yaml|--solver|cbs" 105
+    "-DEXPECT_STDERR=--solver")
   rail_planner_cli_test(fleet_bad_config "fleet|--config|${data}/broken.yaml|--requests|${requests}" 2
     "-DEXPECT_STDERR=broken.yaml:2:[0-9]+: kinematics.v_s: ")
 
@@ -96,6 +109,16 @@ if(TARGET rail_planner_cli)
     "-DOUT_FILE=${out}/mapf_ring.json"
     "-DEXPECT_FILE=\"solved\": true.*\"time_convention\".*\"status\":\"success\",\"path\":\\[\\[")
   rail_planner_cli_skippable(mapf_rail_ring)
+  rail_planner_cli_test(mapf_rail_ring_lacam
+    "mapf|--map|${mapf}/synthetic/rail_ring.map|--scen|${mapf}/synthetic/rail_ring-k30.scen|--agents|30|--solver|lacam" 0
+    "-DREQUIRE=${mapf}/synthetic/rail_ring.map|${mapf}/synthetic/rail_ring-k30.scen"
+    "-DEXPECT_STDOUT=^solved: yes, agents: 30 \\(0 failed\\)")
+  rail_planner_cli_skippable(mapf_rail_ring_lacam)
+  rail_planner_cli_test(mapf_unsolvable_lacam
+    "mapf|--map|${mapf}/toy/2x1.map|--scen|${mapf}/toy/2x1.scen|--agents|2|--solver|lacam" 3
+    "-DREQUIRE=${mapf}/toy/2x1.map|${mapf}/toy/2x1.scen"
+    "-DEXPECT_STDOUT=^solved: no, agents: 2 \\(2 failed\\)")
+  rail_planner_cli_skippable(mapf_unsolvable_lacam)
   rail_planner_cli_test(mapf_random_grid
     "mapf|--map|${mapf}/dev/random-32-32-10.map|--scen|${mapf}/dev/random-32-32-10-random-1.scen|--agents|50|--time-limit|20" 0
     "-DREQUIRE=${mapf}/dev/random-32-32-10.map|${mapf}/dev/random-32-32-10-random-1.scen"

@@ -1,0 +1,1 @@
+rail_planner_add_bench(config_space_bench SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/config_space_bench.cpp)
