@@ -42,11 +42,22 @@ std::vector<std::uint32_t> StepGraph::distancesTo(StationIndex goal) const {
 }
 
 PibtGenerator::PibtGenerator(const StepGraph& graph,
-                             const std::vector<std::vector<std::uint32_t>>& distances)
+                             const std::vector<std::vector<std::uint32_t>>& distances,
+                             const std::vector<StationIndex>& goals, bool swap)
     : graph_(graph),
       distances_(distances),
+      goals_(&goals),
+      swap_(swap),
       occupied_now_(graph.size(), kNoRobot),
       occupied_next_(graph.size(), kNoRobot) {}
+
+std::uint64_t PibtGenerator::nextTie() {
+  // splitmix64: cheap, and seeded from the search's generator per step.
+  std::uint64_t z = (tie_state_ += 0x9e3779b97f4a7c15ull);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return (z ^ (z >> 31)) & 0xffffu;
+}
 
 bool PibtGenerator::closesRing(std::uint32_t robot, StationIndex target) const {
   // Follow the robots that already move on from `target`; back at the robot's
@@ -61,6 +72,78 @@ bool PibtGenerator::closesRing(std::uint32_t robot, StationIndex target) const {
     if (x == from[robot]) return true;
   }
   return true;  // cannot happen (each robot has one move); be safe
+}
+
+bool PibtGenerator::deadEndForSwap(StationIndex u, StationIndex previous) const {
+  if (u == previous) return true;
+  const std::uint32_t a = occupied_now_[u];
+  return graph_.degree(u) == 1 && a != kNoRobot && (*goals_)[a] == u;  // a robot parked in a spur
+}
+
+bool PibtGenerator::swapRequired(std::uint32_t pusher, std::uint32_t puller, StationIndex v_pusher,
+                                 StationIndex v_puller) const {
+  // Walk the lane from the puller away from the pusher while that is the
+  // pusher's way; a branch on the way means they can pass without a swap.
+  const std::vector<std::uint32_t>& d_pusher = distances_[pusher];
+  const std::vector<std::uint32_t>& d_puller = distances_[puller];
+  while (d_pusher[v_puller] < d_pusher[v_pusher]) {
+    std::size_t open = graph_.degree(v_puller);
+    StationIndex next = common::kNoStation;
+    for (const StationIndex* u = graph_.begin(v_puller); u != graph_.end(v_puller); ++u) {
+      if (deadEndForSwap(*u, v_pusher)) {
+        --open;
+      } else {
+        next = *u;
+      }
+    }
+    if (open >= 2) return false;
+    if (open == 0) break;
+    v_pusher = v_puller;
+    v_puller = next;
+  }
+  return d_puller[v_pusher] < d_puller[v_puller] &&
+         (d_pusher[v_pusher] == 0 || d_pusher[v_puller] < d_pusher[v_pusher]);
+}
+
+bool PibtGenerator::swapPossible(StationIndex v_pusher, StationIndex v_puller) const {
+  // Backing out along the lane reaches a branch where the two can change order.
+  const StationIndex origin = v_pusher;
+  for (std::size_t hops = 0; hops < graph_.size() && v_puller != origin; ++hops) {
+    std::size_t open = graph_.degree(v_puller);
+    StationIndex next = common::kNoStation;
+    for (const StationIndex* u = graph_.begin(v_puller); u != graph_.end(v_puller); ++u) {
+      if (deadEndForSwap(*u, v_pusher)) {
+        --open;
+      } else {
+        next = *u;
+      }
+    }
+    if (open >= 2) return true;
+    if (open == 0) return false;
+    v_pusher = v_puller;
+    v_puller = next;
+  }
+  return false;
+}
+
+std::uint32_t PibtGenerator::swapPartner(std::uint32_t robot, StationIndex best) const {
+  const std::vector<StationIndex>& from = *from_;
+  const std::vector<StationIndex>& to = *to_;
+  const StationIndex here = from[robot];
+  if (!swap_ || best == here) return kNoRobot;
+  const std::uint32_t ahead = occupied_now_[best];
+  if (ahead != kNoRobot && to[ahead] == common::kNoStation && swapRequired(robot, ahead, here, best) &&
+      swapPossible(best, here)) {
+    return ahead;
+  }
+  // A neighbour that must come through here: clear the way for it.
+  for (const StationIndex* u = graph_.begin(here); u != graph_.end(here); ++u) {
+    const std::uint32_t other = occupied_now_[*u];
+    if (other != kNoRobot && *u != best && swapRequired(other, robot, *u, here) && swapPossible(here, *u)) {
+      return other;
+    }
+  }
+  return kNoRobot;
 }
 
 bool PibtGenerator::assign(std::uint32_t robot, StationIndex target) {
@@ -92,7 +175,7 @@ bool PibtGenerator::place(std::uint32_t robot, std::uint32_t pusher) {
     StationIndex station;
     std::uint64_t key;
   };
-  std::array<Candidate, 16> small{};
+  std::array<Candidate, 16> small;  // no zeroing: this is the innermost loop
   std::vector<Candidate> large;
   const std::size_t count = graph_.degree(here) + 1;
   Candidate* candidates = small.data();
@@ -103,13 +186,17 @@ bool PibtGenerator::place(std::uint32_t robot, std::uint32_t pusher) {
   std::size_t n = 0;
   const auto add = [&](StationIndex v) {
     const std::uint64_t occupied = occupied_now_[v] != kNoRobot && occupied_now_[v] != robot ? 1 : 0;
-    const std::uint64_t tie = (*random_)() & 0xffffu;
+    const std::uint64_t tie = nextTie();
     candidates[n++] = {v, (static_cast<std::uint64_t>(distance[v]) << 17) | (occupied << 16) | tie};
   };
   for (const StationIndex* v = graph_.begin(here); v != graph_.end(here); ++v) add(*v);
   add(here);
   std::sort(candidates, candidates + n,
             [](const Candidate& a, const Candidate& b) { return a.key < b.key; });
+  // Two robots that must pass each other in a lane: this one backs out first
+  // (its worst choice first) and pulls the other along, to the next branch.
+  const std::uint32_t partner = swapPartner(robot, candidates[0].station);
+  if (partner != kNoRobot) std::reverse(candidates, candidates + n);
 
   for (std::size_t c = 0; c < n; ++c) {
     const StationIndex u = candidates[c].station;
@@ -128,6 +215,12 @@ bool PibtGenerator::place(std::uint32_t robot, std::uint32_t pusher) {
       if (failed_) return false;
       if (!moved) continue;  // it could not make way: next choice
     }
+    if (partner != kNoRobot && u != here && to[partner] == common::kNoStation &&
+        occupied_next_[here] == kNoRobot && !closesRing(partner, here)) {
+      occupied_next_[here] = partner;
+      touched_.push_back(here);
+      to[partner] = here;
+    }
     return true;
   }
   // No choice works: stay, unless someone who cannot yield comes here.
@@ -144,7 +237,7 @@ bool PibtGenerator::generate(const std::vector<StationIndex>& from,
                              std::mt19937_64& random, std::vector<StationIndex>& to) {
   from_ = &from;
   to_ = &to;
-  random_ = &random;
+  tie_state_ = random();
   failed_ = false;
   to.assign(from.size(), common::kNoStation);
   for (std::uint32_t i = 0; i < from.size(); ++i) occupied_now_[from[i]] = i;

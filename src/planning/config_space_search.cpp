@@ -120,7 +120,7 @@ class Search {
         return false;
       }
     }
-    generator_.emplace(graph_, distances_);
+    generator_.emplace(graph_, distances_, goals_, options_.swap);
     return true;
   }
 

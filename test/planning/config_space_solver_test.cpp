@@ -55,8 +55,12 @@ TEST(ConfigSpaceSolverTest, LacamSolvesRingsWithSpursFullOfRobots) {
   // A single-lane ring with spurs: robots pass each other only in spurs.
   const track::TrackMap ring = test::ringWithSpurs(24, 3);
   for (std::uint32_t seed = 1; seed <= 5; ++seed) {
-    SCOPED_TRACE("seed " + std::to_string(seed));
-    expectSolvedAndLegal(ring, test::randomInstance(ring, 12, seed), lacam(seed));
+    for (const bool swap : {true, false}) {
+      SCOPED_TRACE("seed " + std::to_string(seed) + (swap ? " swap" : ""));
+      ConfigSpaceOptions options = lacam(seed);
+      options.swap = swap;
+      expectSolvedAndLegal(ring, test::randomInstance(ring, 12, seed), options);
+    }
   }
 }
 
@@ -102,18 +106,22 @@ TEST(ConfigSpaceSolverTest, AgreesWithBruteForceOnSmallTracks) {
       if (map.stationCount() < robots + 1) continue;
       const auto instance = test::randomInstance(map, robots, seed * 31 + static_cast<std::uint32_t>(m));
       const bool expected = bruteForceSolvable(map, instance.starts, instance.goals);
-      const ConfigSpaceResult result = ConfigSpaceSolver(map).solve(instance.starts, instance.goals, lacam(seed));
-      SCOPED_TRACE("map " + std::to_string(m) + " seed " + std::to_string(seed));
-      if (expected) {
-        ++solvable;
-        ASSERT_EQ(result.status, ConfigSpaceStatus::Solved) << result.message;
-        const auto problems = stepRuleViolations(map, result.plan, instance.starts, instance.goals);
-        EXPECT_TRUE(problems.empty()) << problems.front();
-      } else {
-        ++unsolvable;
-        EXPECT_EQ(result.status, ConfigSpaceStatus::NoSolution);
-        EXPECT_FALSE(result.message.empty());
-        EXPECT_TRUE(result.plan.configurations.empty());
+      for (const bool swap : {true, false}) {
+        ConfigSpaceOptions options = lacam(seed);
+        options.swap = swap;
+        const ConfigSpaceResult result = ConfigSpaceSolver(map).solve(instance.starts, instance.goals, options);
+        SCOPED_TRACE("map " + std::to_string(m) + " seed " + std::to_string(seed) + (swap ? " swap" : ""));
+        if (expected) {
+          ++solvable;
+          ASSERT_EQ(result.status, ConfigSpaceStatus::Solved) << result.message;
+          const auto problems = stepRuleViolations(map, result.plan, instance.starts, instance.goals);
+          EXPECT_TRUE(problems.empty()) << problems.front();
+        } else {
+          ++unsolvable;
+          EXPECT_EQ(result.status, ConfigSpaceStatus::NoSolution);
+          EXPECT_FALSE(result.message.empty());
+          EXPECT_TRUE(result.plan.configurations.empty());
+        }
       }
     }
   }

@@ -280,3 +280,20 @@ TEST(ConfigSpaceTimingTest, RailBenchmarkMapsInRailKinematics) {
 
 }  // namespace
 }  // namespace rail_planner::planning
+
+namespace rail_planner::planning {
+namespace {
+
+TEST(ConfigSpaceTimingTest, FabSmallWithRobotsOnAnyTrackCell) {
+  // The fab layout (single-lane bay loops with load-port spurs), robots
+  // standing anywhere on it, rail kinematics: planned, valid, pass order kept.
+  RAIL_PLANNER_REQUIRE_SHARED(map_path, "fab/fab_small.map");
+  const auto grid = track::loadMovingAiMap(map_path, 1.0);
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    solveTimeAndValidate(grid.track, track::Kinematics{}, test::randomInstance(grid.track, 40, seed), seed);
+  }
+}
+
+}  // namespace
+}  // namespace rail_planner::planning

@@ -43,6 +43,11 @@ struct ConfigSpaceOptions {
   std::uint64_t seed = 1;                             ///< same seed, same plan
   /// Pibt only: steps before giving up with StepLimit (0: 4 × stations + 100).
   std::size_t max_steps = 0;
+  /// PIBT's swap rule (LaCAM2, Okumura IJCAI 2023): a robot that meets
+  /// another head-on in a single lane backs out, pulling it along, to the
+  /// next branch where they pass. Without it LaCAM alone untangles lanes,
+  /// far more slowly (fab20k, 1,000 robots: minutes instead of a second).
+  bool swap = true;
 };
 
 /**

@@ -57,7 +57,11 @@ class PibtGenerator {
  public:
   /// @param graph the steps' graph; referenced
   /// @param distances per robot, the step distances to its goal; referenced
-  PibtGenerator(const StepGraph& graph, const std::vector<std::vector<std::uint32_t>>& distances);
+  /// @param goals per robot; referenced
+  /// @param swap the swap rule (LaCAM2, Okumura IJCAI 2023): a robot that
+  ///        meets another head-on in a lane backs out with it to a branch
+  PibtGenerator(const StepGraph& graph, const std::vector<std::vector<std::uint32_t>>& distances,
+                const std::vector<common::StationIndex>& goals, bool swap = true);
 
   /// @return false when the constraints cannot be met (then `to` is garbage)
   bool generate(const std::vector<common::StationIndex>& from, const std::vector<std::uint32_t>& order,
@@ -68,15 +72,23 @@ class PibtGenerator {
   bool place(std::uint32_t robot, std::uint32_t pusher);
   bool closesRing(std::uint32_t robot, common::StationIndex target) const;
   bool assign(std::uint32_t robot, common::StationIndex target);
+  std::uint64_t nextTie();
+  bool deadEndForSwap(common::StationIndex u, common::StationIndex previous) const;
+  bool swapRequired(std::uint32_t pusher, std::uint32_t puller, common::StationIndex v_pusher,
+                    common::StationIndex v_puller) const;
+  bool swapPossible(common::StationIndex v_pusher, common::StationIndex v_puller) const;
+  std::uint32_t swapPartner(std::uint32_t robot, common::StationIndex best) const;
 
   const StepGraph& graph_;
   const std::vector<std::vector<std::uint32_t>>& distances_;
+  const std::vector<common::StationIndex>* goals_;
+  bool swap_;
   std::vector<std::uint32_t> occupied_now_;   ///< per station: robot there before the step
   std::vector<std::uint32_t> occupied_next_;  ///< per station: robot there after the step
   std::vector<common::StationIndex> touched_;  ///< stations of occupied_next_ to clear
   const std::vector<common::StationIndex>* from_ = nullptr;
   std::vector<common::StationIndex>* to_ = nullptr;
-  std::mt19937_64* random_ = nullptr;
+  std::uint64_t tie_state_ = 0;  ///< random tie-breaks among equally good stations
   bool failed_ = false;
 };
 
