@@ -35,6 +35,10 @@ std::optional<FleetSolver> parseFleetSolver(const std::string& name) {
 
 namespace {
 
+// Auto: the share of the time limit prioritized planning gets before the
+// config-space solver takes over.
+constexpr double kPrioritizedShare = 0.5;
+
 PlanStatus planStatusOf(const ConfigSpaceResult& result) {
   switch (result.status) {
     case ConfigSpaceStatus::Solved: return PlanStatus::Success;
@@ -164,10 +168,13 @@ FleetPlan planFleetWith(FleetPlanner& planner, const std::vector<Request>& reque
   if (solver == FleetSolver::Pibt || solver == FleetSolver::Lacam) {
     return planFleetInConfigSpace(configuration.map(), configuration.kinematics(), requests, search);
   }
-  FleetPlan prioritized = planner.plan(requests, options);
-  if (solver == FleetSolver::Prioritized || prioritized.complete() || hasDeadline(requests)) {
-    return prioritized;
-  }
+  if (solver == FleetSolver::Prioritized) return planner.plan(requests, options);
+  // Auto: prioritized planning within half the time (when it fails it spends
+  // all it is given), the config-space solver within the rest.
+  FleetOptions first = options;
+  if (!hasDeadline(requests)) first.time_limit_s = kPrioritizedShare * options.time_limit_s;
+  FleetPlan prioritized = planner.plan(requests, first);
+  if (prioritized.complete() || hasDeadline(requests)) return prioritized;
   // Goals shared by two robots: nobody can plan both (the step search rejects them).
   std::unordered_set<StationIndex> goals;
   for (const Request& request : requests) {
@@ -187,9 +194,12 @@ MapfResult solveMapfWith(const track::MovingAiMap& map, const std::vector<track:
                          const MapfOptions& options, FleetSolver solver, std::uint64_t seed) {
   const auto started = Clock::now();
   MapfResult prioritized;
-  if (solver == FleetSolver::Prioritized || solver == FleetSolver::Auto) {
-    prioritized = solveMapf(map, agents, options);
-    if (solver == FleetSolver::Prioritized || prioritized.solved) return prioritized;
+  if (solver == FleetSolver::Prioritized) return solveMapf(map, agents, options);
+  if (solver == FleetSolver::Auto) {
+    MapfOptions first = options;
+    first.time_limit_s = kPrioritizedShare * options.time_limit_s;
+    prioritized = solveMapf(map, agents, first);
+    if (prioritized.solved) return prioritized;
   }
   std::vector<Request> requests;
   requests.reserve(agents.size());

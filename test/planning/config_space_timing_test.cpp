@@ -28,6 +28,15 @@ std::vector<Request> requestsFor(const test::Instance& instance) {
   return requests;
 }
 
+Request request(common::RobotId robot, int priority, common::StationIndex start, common::StationIndex goal) {
+  Request r;
+  r.robot = robot;
+  r.priority = priority;
+  r.start = start;
+  r.goal = goal;
+  return r;
+}
+
 ConfigSpaceOptions lacam(std::uint64_t seed = 1) {
   ConfigSpaceOptions options;
   options.seed = seed;
@@ -151,9 +160,9 @@ const std::vector<std::string> kLane = {
 std::vector<Request> laneRequests(const track::MovingAiMap& grid) {
   const auto at = [&](int x) { return *grid.stationAt(x, 1); };
   std::vector<Request> requests(3);
-  requests[0] = {1, 1, at(0), at(9)};
-  requests[1] = {2, 1, at(9), at(0)};
-  requests[2] = {3, 2, at(6), at(2)};
+  requests[0] = request(1, 1, at(0), at(9));
+  requests[1] = request(2, 1, at(9), at(0));
+  requests[2] = request(3, 2, at(6), at(2));
   return requests;
 }
 
@@ -189,8 +198,8 @@ TEST(ConfigSpaceTimingTest, FailedSearchLeavesEveryoneStandingWithTheStatus) {
   const auto grid = test::gridFromRows({"..."});
   const track::Kinematics kinematics = test::railKinematics();
   std::vector<Request> requests(2);
-  requests[0] = {1, 1, 0, 2};
-  requests[1] = {2, 1, 2, 0};
+  requests[0] = request(1, 1, 0, 2);
+  requests[1] = request(2, 1, 2, 0);
   const FleetPlan plan = planFleetInConfigSpace(grid.track, kinematics, requests, lacam());
   EXPECT_EQ(plan.failures, 2u);
   for (const RobotPlan& robot : plan.robots) {

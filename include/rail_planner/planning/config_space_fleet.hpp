@@ -19,7 +19,7 @@ enum class FleetSolver {
   Prioritized,  ///< FleetPlanner (time-window SIPP per robot, in priority order)
   Pibt,         ///< ConfigSpaceSolver with PIBT alone, then timed
   Lacam,        ///< ConfigSpaceSolver with LaCAM, then timed
-  Auto          ///< prioritized first; if it leaves a robot unplanned, LaCAM on the whole instance
+  Auto          ///< prioritized first (half the time); if it leaves a robot unplanned, LaCAM on the whole instance
 };
 
 /// "prioritized", "pibt", "lacam", "auto".
@@ -51,9 +51,12 @@ FleetPlan planFleetInConfigSpace(const track::TrackMap& map, const track::Kinema
                                  ConfigSpaceResult* search = nullptr);
 
 /**
- * Plans a fleet with the chosen solver. Auto: FleetPlanner with `options`;
- * if a robot is left unplanned and no request has a deadline, LaCAM on the
- * whole instance within the time left, kept when it plans everyone.
+ * Plans a fleet with the chosen solver. Auto: FleetPlanner with `options`
+ * within half the time limit (all of it when a request has a deadline); if a
+ * robot is left unplanned, no request has a deadline and the goals are
+ * distinct, LaCAM on the whole instance within the time left, kept when it
+ * plans everyone (the step search cannot keep the prioritized robots' timed
+ * plans fixed, so it replans them too).
  *
  * @param planner the prioritized planner (its configuration gives map and kinematics)
  * @param requests one per robot
@@ -68,8 +71,8 @@ FleetPlan planFleetWith(FleetPlanner& planner, const std::vector<Request>& reque
 
 /**
  * solveMapf() with the chosen solver (MAPF mode: unit cells, one second per
- * step). Auto: prioritized first, then LaCAM within the time left when
- * agents remain unplanned.
+ * step). Auto: prioritized within half the time limit, then LaCAM on the
+ * whole instance within the time left when agents remain unplanned.
  *
  * @param map the grid
  * @param agents the scenario's agents (distinct starts and goals)
