@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 #include <tuple>
+#include <unordered_map>
 
 #include "rail_planner/timing/route_timing.hpp"
 
@@ -39,7 +40,7 @@ struct Edge {
 
 std::vector<timing::Itinerary> timeStepPlan(const track::TrackMap& map, const timing::WindowModel& model,
                                             const StepPlan& plan, const std::vector<Request>& requests,
-                                            Time epoch) {
+                                            Time epoch, const std::vector<VisitDelay>& delays) {
   const std::string where = "[timeStepPlan] ";
   const auto& qs = plan.configurations;
   if (qs.empty()) throw std::invalid_argument(where + "empty step plan");
@@ -96,12 +97,22 @@ std::vector<timing::Itinerary> timeStepPlan(const track::TrackMap& map, const ti
   std::vector<std::vector<Edge>> edges(nodes);
   const auto node = [&](std::size_t r, std::size_t k) { return routes[r].first_node + k; };
   const auto lag = [&](std::size_t r, std::size_t k) { return model.bodyLag(routes[r].pass[k]); };
+  // Delays: extra time stopped in a zone (a late robot), on top of its pass.
+  std::vector<Duration> delay(nodes, 0.0);
+  for (const VisitDelay& d : delays) {
+    if (d.robot >= robots || d.visit >= routes[d.robot].stations.size() || !std::isfinite(d.delay_s) ||
+        d.delay_s < 0.0) {
+      throw std::invalid_argument(where + "a delay names no visit of the plan, or is negative");
+    }
+    if (d.visit + 1 < routes[d.robot].stations.size()) delay[node(d.robot, d.visit)] += d.delay_s;
+  }
   for (std::size_t r = 0; r < robots; ++r) {
     const RobotRoute& route = routes[r];
     if (route.stations.size() < 2) continue;
-    earliest[node(r, 0)] = std::max(epoch, requests[r].release_time) + model.startExit();
+    earliest[node(r, 0)] = std::max(epoch, requests[r].release_time) + model.startExit() + delay[node(r, 0)];
     for (std::size_t k = 1; k + 1 < route.stations.size(); ++k) {
-      edges[node(r, k - 1)].push_back({node(r, k), route.gap[k - 1] + model.passDuration(route.pass[k])});
+      edges[node(r, k - 1)].push_back(
+          {node(r, k), route.gap[k - 1] + model.passDuration(route.pass[k]) + delay[node(r, k)]});
     }
   }
 
@@ -207,6 +218,29 @@ std::vector<timing::Itinerary> timeStepPlan(const track::TrackMap& map, const ti
     itinerary.turns = timed.turns;
   }
   return itineraries;
+}
+
+std::vector<std::vector<std::optional<PassPredecessor>>> stationPassOrder(const StepPlan& plan) {
+  std::vector<std::vector<std::optional<PassPredecessor>>> order;
+  if (plan.configurations.empty()) return order;
+  const std::size_t robots = plan.configurations.front().size();
+  order.resize(robots);
+  // The last robot to have come into each station so far, with its visit.
+  std::unordered_map<StationIndex, PassPredecessor> last;
+  for (std::size_t t = 0; t < plan.configurations.size(); ++t) {
+    const auto& q = plan.configurations[t];
+    if (q.size() != robots) throw std::invalid_argument("[stationPassOrder] configurations differ in size");
+    for (std::size_t r = 0; r < robots; ++r) {
+      if (t > 0 && plan.configurations[t - 1][r] == q[r]) continue;
+      const auto before = last.find(q[r]);
+      order[r].push_back(before == last.end() ? std::nullopt : std::optional<PassPredecessor>(before->second));
+    }
+    for (std::size_t r = 0; r < robots; ++r) {
+      if (t > 0 && plan.configurations[t - 1][r] == q[r]) continue;
+      last[q[r]] = PassPredecessor{r, order[r].size() - 1};
+    }
+  }
+  return order;
 }
 
 }  // namespace rail_planner::planning

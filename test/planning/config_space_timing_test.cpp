@@ -306,3 +306,67 @@ TEST(ConfigSpaceTimingTest, FabSmallWithRobotsOnAnyTrackCell) {
 
 }  // namespace
 }  // namespace rail_planner::planning
+
+namespace rail_planner::planning {
+namespace {
+
+TEST(ConfigSpaceTimingTest, RandomDelaysKeepThePassOrderAndStayConflictFree) {
+  // Delay-proof execution: late robots (random extra stops) shift only the
+  // windows behind them in the pass order; no conflict, no replanning, and
+  // everyone still arrives.
+  const track::TrackMap ring = test::ringWithSpurs(30, 2);
+  const track::Kinematics kinematics = test::railKinematics(2);
+  const timing::WindowModel model(kinematics);
+  for (std::uint32_t seed = 1; seed <= 5; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const auto instance = test::randomInstance(ring, 14, seed);
+    const ConfigSpaceResult steps = ConfigSpaceSolver(ring).solve(instance.starts, instance.goals, lacam(seed));
+    ASSERT_TRUE(steps);
+    const auto requests = requestsFor(instance);
+    const auto planned = timeStepPlan(ring, model, steps.plan, requests);
+    const auto order = stationPassOrder(steps.plan);
+    std::mt19937 random(seed);
+    std::vector<VisitDelay> delays;
+    for (std::size_t r = 0; r < planned.size(); ++r) {
+      for (std::size_t k = 0; k < planned[r].visits.size(); ++k) {
+        if (random() % 4 == 0) delays.push_back({r, k, std::uniform_real_distribution<double>(0.0, 20.0)(random)});
+      }
+    }
+    const auto delayed = timeStepPlan(ring, model, steps.plan, requests, 0.0, delays);
+    const auto report = validation::validate(ring, kinematics, delayed);
+    EXPECT_TRUE(report.ok()) << report.summary();
+    expectPassOrderKept(steps.plan, delayed);
+    for (std::size_t r = 0; r < delayed.size(); ++r) {
+      EXPECT_TRUE(std::isfinite(delayed[r].arrival));
+      EXPECT_GE(delayed[r].arrival, planned[r].arrival - 1e-9);
+      EXPECT_EQ(delayed[r].route(), planned[r].route());  // no replanning
+      ASSERT_EQ(order[r].size(), delayed[r].visits.size());
+      for (std::size_t k = 0; k < order[r].size(); ++k) {
+        if (!order[r][k]) continue;
+        const auto& before = delayed[order[r][k]->robot].visits[order[r][k]->visit];
+        EXPECT_EQ(before.station, delayed[r].visits[k].station);
+        EXPECT_LE(before.t_out, delayed[r].visits[k].t_in + 1e-9);
+      }
+    }
+  }
+}
+
+TEST(ConfigSpaceTimingTest, ALateRobotDelaysOnlyThoseBehindIt) {
+  // Two robots far apart on a lane, one late: the other keeps its windows.
+  const auto grid = test::gridFromRows({"............"});
+  const timing::WindowModel model(test::railKinematics());
+  const test::Instance instance{{0, 11}, {4, 7}};
+  const ConfigSpaceResult steps = ConfigSpaceSolver(grid.track).solve(instance.starts, instance.goals, lacam());
+  ASSERT_TRUE(steps);
+  const auto planned = timeStepPlan(grid.track, model, steps.plan, requestsFor(instance));
+  const auto delayed = timeStepPlan(grid.track, model, steps.plan, requestsFor(instance), 0.0, {{0, 1, 7.5}});
+  EXPECT_NEAR(delayed[0].arrival, planned[0].arrival + 7.5, 1e-9);
+  EXPECT_DOUBLE_EQ(delayed[1].arrival, planned[1].arrival);
+  EXPECT_THROW(timeStepPlan(grid.track, model, steps.plan, requestsFor(instance), 0.0, {{5, 0, 1.0}}),
+               std::invalid_argument);
+  EXPECT_THROW(timeStepPlan(grid.track, model, steps.plan, requestsFor(instance), 0.0, {{0, 0, -1.0}}),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rail_planner::planning
