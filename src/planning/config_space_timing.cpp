@@ -32,6 +32,7 @@ struct RobotRoute {
 };
 
 struct Edge {
+  std::size_t from;
   std::size_t to;
   Duration weight;
 };
@@ -94,7 +95,8 @@ std::vector<timing::Itinerary> timeStepPlan(const track::TrackMap& map, const ti
     nodes += route.stations.size() - 1;
   }
   std::vector<Time> earliest(nodes, -common::kInfiniteTime);
-  std::vector<std::vector<Edge>> edges(nodes);
+  std::vector<Edge> edges;  // node `to` departs at least `weight` after node `from`
+  edges.reserve(3 * nodes);
   const auto node = [&](std::size_t r, std::size_t k) { return routes[r].first_node + k; };
   const auto lag = [&](std::size_t r, std::size_t k) { return model.bodyLag(routes[r].pass[k]); };
   // Delays: extra time stopped in a zone (a late robot), on top of its pass.
@@ -111,8 +113,8 @@ std::vector<timing::Itinerary> timeStepPlan(const track::TrackMap& map, const ti
     if (route.stations.size() < 2) continue;
     earliest[node(r, 0)] = std::max(epoch, requests[r].release_time) + model.startExit() + delay[node(r, 0)];
     for (std::size_t k = 1; k + 1 < route.stations.size(); ++k) {
-      edges[node(r, k - 1)].push_back(
-          {node(r, k), route.gap[k - 1] + model.passDuration(route.pass[k]) + delay[node(r, k)]});
+      edges.push_back(
+          {node(r, k - 1), node(r, k), route.gap[k - 1] + model.passDuration(route.pass[k]) + delay[node(r, k)]});
     }
   }
 
@@ -137,7 +139,7 @@ std::vector<timing::Itinerary> timeStepPlan(const track::TrackMap& map, const ti
                                     " at once in the step plan");
       }
       // b's front enters no earlier than a's rear leaves: D_b(kb-1) + gap >= D_a(ka).
-      edges[node(a, ka)].push_back({node(b, kb - 1), -routes[b].gap[kb - 1]});
+      edges.push_back({node(a, ka), node(b, kb - 1), -routes[b].gap[kb - 1]});
     }
   }
   for (std::size_t segment = 0; segment < on_segment.size(); ++segment) {
@@ -153,18 +155,26 @@ std::vector<timing::Itinerary> timeStepPlan(const track::TrackMap& map, const ti
       const Duration exit_x = routes[x].gap[kx] + lag(x, kx + 1);
       Duration weight = same ? std::max(lag(x, kx + 1) - lag(y, ky + 1), lag(y, ky) - lag(x, kx))
                              : exit_x + lag(y, ky) + kOppositeMargin;
-      edges[node(x, kx)].push_back({node(y, ky), weight});
+      edges.push_back({node(x, kx), node(y, ky), weight});
       if (i >= static_cast<std::size_t>(capacity)) {
         const auto [t_c, c, kc] = passes[i - static_cast<std::size_t>(capacity)];
-        edges[node(c, kc)].push_back({node(y, ky), routes[c].gap[kc] + lag(c, kc + 1) + lag(y, ky)});
+        edges.push_back({node(c, kc), node(y, ky), routes[c].gap[kc] + lag(c, kc + 1) + lag(y, ky)});
       }
     }
   }
 
-  // Longest path in topological order (Kahn).
+  // Longest path in topological order (Kahn), over the edges grouped by their tail.
+  std::vector<std::size_t> first(nodes + 1, 0);
   std::vector<std::size_t> indegree(nodes, 0);
-  for (const auto& out : edges) {
-    for (const Edge& e : out) ++indegree[e.to];
+  for (const Edge& e : edges) {
+    ++first[e.from + 1];
+    ++indegree[e.to];
+  }
+  for (std::size_t v = 0; v < nodes; ++v) first[v + 1] += first[v];
+  std::vector<std::pair<std::size_t, Duration>> out(edges.size());
+  {
+    std::vector<std::size_t> fill(first.begin(), first.end() - 1);
+    for (const Edge& e : edges) out[fill[e.from]++] = {e.to, e.weight};
   }
   std::vector<std::size_t> ready;
   for (std::size_t v = 0; v < nodes; ++v) {
@@ -175,9 +185,10 @@ std::vector<timing::Itinerary> timeStepPlan(const track::TrackMap& map, const ti
     const std::size_t v = ready.back();
     ready.pop_back();
     ++done;
-    for (const Edge& e : edges[v]) {
-      earliest[e.to] = std::max(earliest[e.to], earliest[v] + e.weight);
-      if (--indegree[e.to] == 0) ready.push_back(e.to);
+    for (std::size_t i = first[v]; i < first[v + 1]; ++i) {
+      const auto [to, weight] = out[i];
+      earliest[to] = std::max(earliest[to], earliest[v] + weight);
+      if (--indegree[to] == 0) ready.push_back(to);
     }
   }
   if (done != nodes) {
