@@ -8,5 +8,6 @@ target_sources(rail_planner_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/request_loader.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/config_space_pibt.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/config_space_search.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/config_space_refine.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/config_space_timing.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/config_space_fleet.cpp)

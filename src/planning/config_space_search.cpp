@@ -100,6 +100,7 @@ class Search {
         runLacam(result);
       }
     }
+    if (result.status == ConfigSpaceStatus::Solved && options_.remove_returns) removeReturns(result.plan);
     result.pibt_calls = pibt_calls_;
     result.runtime_s = std::chrono::duration<double>(Clock::now() - started_).count();
     return result;

@@ -235,3 +235,60 @@ TEST(ConfigSpaceSolverTest, SolvesTheRailLikeBenchmarkMaps) {
 
 }  // namespace
 }  // namespace rail_planner::planning
+
+namespace rail_planner::planning {
+namespace {
+
+std::size_t moves(const StepPlan& plan) {
+  std::size_t count = 0;
+  for (std::size_t t = 1; t < plan.configurations.size(); ++t) {
+    for (std::size_t i = 0; i < plan.configurations[t].size(); ++i) {
+      count += plan.configurations[t][i] != plan.configurations[t - 1][i] ? 1 : 0;
+    }
+  }
+  return count;
+}
+
+TEST(ConfigSpaceSolverTest, RemoveReturnsKeepsTheRulesAndNeverAddsMoves) {
+  for (std::uint32_t seed = 1; seed <= 4; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const track::TrackMap ring = test::ringWithSpurs(30, 2);
+    const auto instance = test::randomInstance(ring, 18, seed);
+    ConfigSpaceOptions options = lacam(seed);
+    options.remove_returns = false;
+    const ConfigSpaceResult raw = ConfigSpaceSolver(ring).solve(instance.starts, instance.goals, options);
+    ASSERT_TRUE(raw);
+    StepPlan refined = raw.plan;
+    const std::size_t removed = removeReturns(refined);
+    const auto problems = stepRuleViolations(ring, refined, instance.starts, instance.goals);
+    EXPECT_TRUE(problems.empty()) << problems.front();
+    EXPECT_LE(moves(refined), moves(raw.plan));
+    EXPECT_LE(refined.sumOfCosts(), raw.plan.sumOfCosts());
+    if (removed > 0) {
+      EXPECT_LT(moves(refined), moves(raw.plan));
+    }
+  }
+}
+
+TEST(ConfigSpaceSolverTest, RemoveReturnsDropsAnOutAndBackNobodyNeeded) {
+  // Robot 0 steps 1 -> 2 -> 1 while robot 1 passes elsewhere; nobody enters 1 meanwhile.
+  const auto grid = gridFromRows({"....."});
+  StepPlan plan;
+  plan.configurations = {{1, 4}, {2, 3}, {1, 3}};
+  EXPECT_EQ(removeReturns(plan), 1u);
+  const std::vector<std::vector<common::StationIndex>> expected = {{1, 4}, {1, 3}};
+  EXPECT_EQ(plan.configurations, expected);
+  // Robot 0 steps into a spur to let robot 1 through its station: that return stays.
+  const auto lane = gridFromRows({"....", "@.@@"});
+  const auto at = [&](int x, int y) { return *lane.stationAt(x, y); };
+  StepPlan needed;
+  needed.configurations = {{at(1, 0), at(3, 0)}, {at(1, 1), at(2, 0)}, {at(1, 1), at(1, 0)},
+                           {at(1, 1), at(0, 0)}, {at(1, 0), at(0, 0)}};
+  const StepPlan before = needed;
+  EXPECT_EQ(removeReturns(needed), 0u);
+  EXPECT_EQ(needed.configurations, before.configurations);
+  EXPECT_TRUE(stepRuleViolations(lane.track, needed, before.configurations.front(), before.configurations.back()).empty());
+}
+
+}  // namespace
+}  // namespace rail_planner::planning

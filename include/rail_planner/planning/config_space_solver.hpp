@@ -48,6 +48,9 @@ struct ConfigSpaceOptions {
   /// next branch where they pass. Without it LaCAM alone untangles lanes,
   /// far more slowly (fab20k, 1,000 robots: minutes instead of a second).
   bool swap = true;
+  /// Shorten the plan found with removeReturns() (the first solution of
+  /// LaCAM and PIBT's greedy steps hold many out-and-back moves).
+  bool remove_returns = true;
 };
 
 /**
@@ -64,6 +67,19 @@ struct StepPlan {
   /// Σ over robots of the step after which it stays at its goal for good.
   std::size_t sumOfCosts() const;
 };
+
+/**
+ * Shortens a step plan without touching anyone else's moves: where a robot
+ * leaves a station and comes back to it with nobody there in between, it
+ * stays instead (PIBT pushes robots out of the way and back). Keeps the step
+ * rules; never lengthens a robot's route; drops trailing idle steps.
+ *
+ * @param plan a step plan keeping the step rules; changed in place
+ * @param max_passes rounds (each removes returns that do not overlap in
+ *        time; one removed can make another possible)
+ * @return how many returns were removed
+ */
+std::size_t removeReturns(StepPlan& plan, std::size_t max_passes = 8);
 
 /// The outcome of one solve.
 struct ConfigSpaceResult {
