@@ -15,6 +15,8 @@
 // * BM_Mapf: MAPF mode (unit cells, one second a step) as `rail_planner mapf
 //   --solver X`: prioritized (lazy starts, restarts) vs lacam: solved, soc,
 //   soc / Σ shortest.
+// * BM_MapfDev: MAPF mode on the dev maps (first k agents of
+//   <map>-random-1.scen) beside the prioritized planner.
 // Time limit 30 s per solve. Figures and commands: docs/config_space_solver.md.
 #include <benchmark/benchmark.h>
 
@@ -150,6 +152,45 @@ void BM_Mapf(benchmark::State& state) {
   state.counters["violations"] = static_cast<double>(report.violations.size());
 }
 
+// MAPF mode on the dev maps, first k agents of <map>-random-1.scen.
+const char* const kDevMaps[] = {"warehouse-10-20-10-2-1", "den520d", "random-32-32-10"};
+
+void BM_MapfDev(benchmark::State& state) {
+  const std::string name = kDevMaps[state.range(0)];
+  const auto solver = state.range(1) == kLacam ? planning::FleetSolver::Lacam : planning::FleetSolver::Prioritized;
+  const auto count = static_cast<std::size_t>(state.range(2));
+  const std::string base = std::string(SHARED_DATA_DIR) + "/mapf/dev/" + name;
+  std::unique_ptr<track::MovingAiMap> grid;
+  std::vector<track::ScenarioAgent> agents;
+  try {
+    grid = std::make_unique<track::MovingAiMap>(track::loadMovingAiMap(base + ".map", 1.0));
+    agents = track::loadMovingAiScenario(base + "-random-1.scen", count);
+  } catch (const std::exception&) {
+    state.SkipWithError(("../shared/data/mapf/dev/" + name + " is absent").c_str());
+    return;
+  }
+  planning::MapfResult result;
+  for (auto _ : state) {
+    planning::MapfOptions options;
+    options.time_limit_s = kTimeLimit;
+    result = planning::solveMapfWith(*grid, agents, options, solver);
+    benchmark::DoNotOptimize(result.soc);
+  }
+  const auto report = validation::validate(grid->track, planning::mapfKinematics(1.0), result.itineraries, {},
+                                           validation::ValidatorOptions::mapf());
+  state.counters["solved"] = result.solved ? 1 : 0;
+  state.counters["failures"] = static_cast<double>(result.failures);
+  state.counters["soc_ratio"] = result.socRatio();
+  state.counters["violations"] = static_cast<double>(report.violations.size());
+}
+
+void devArgs(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"map", "solver", "agents"});
+  for (const auto& [map, agents] : {std::pair{0, 200}, {0, 400}, {1, 100}, {1, 300}, {2, 200}}) {
+    for (const int solver : {kLazy, kLacam}) b->Args({map, solver, agents});
+  }
+}
+
 void fleetArgs(benchmark::internal::Benchmark* b) {
   b->ArgNames({"solver", "robots"});
   for (const int robots : {25, 100, 200, 300, 1000}) {
@@ -170,5 +211,7 @@ void mapfArgs(benchmark::internal::Benchmark* b) {
 // prioritized), 2 lacam, 3 pibt, 4 auto.
 BENCHMARK(BM_Fleet)->Apply(fleetArgs)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_Mapf)->Apply(mapfArgs)->Unit(benchmark::kMillisecond)->Iterations(1);
+// map: 0 warehouse-10-20-10-2-1, 1 den520d, 2 random-32-32-10; solver as BM_Mapf.
+BENCHMARK(BM_MapfDev)->Apply(devArgs)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 BENCHMARK_MAIN();
