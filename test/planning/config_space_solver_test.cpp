@@ -91,14 +91,17 @@ TEST(ConfigSpaceSolverTest, SolvesALaneWherePrioritizedPlanningFails) {
 }
 
 TEST(ConfigSpaceSolverTest, AgreesWithBruteForceOnSmallTracks) {
-  // Small rings with spurs and lanes, 2-3 robots anywhere: solved exactly when
-  // the exhaustive search says a plan exists, NoSolution otherwise.
+  // Small rings with spurs, lanes, a ladder and a tree with sidings, 2-3
+  // robots anywhere: solved exactly when the exhaustive search says a plan
+  // exists, NoSolution otherwise.
   std::size_t solvable = 0;
   std::size_t unsolvable = 0;
   const std::vector<track::TrackMap> maps = {
       test::ringWithSpurs(5, 5), test::ringWithSpurs(6, 3), test::ringWithSpurs(4, 2),
       gridFromRows({"@.@", "...", "@.@"}).track, gridFromRows({"....", ".@@."}).track,
-      gridFromRows({"@.@@", "...."}).track};
+      gridFromRows({"@.@@", "...."}).track,
+      gridFromRows({".....", ".@.@.", "....."}).track,   // a ladder
+      gridFromRows({"@.@.@", ".....", "@@.@@"}).track};  // a lane with sidings (a tree)
   for (std::size_t m = 0; m < maps.size(); ++m) {
     const track::TrackMap& map = maps[m];
     for (std::uint32_t seed = 1; seed <= 12; ++seed) {
