@@ -22,9 +22,15 @@ enum class FleetSolver {
   Auto          ///< prioritized first (half the time); if it leaves a robot unplanned, LaCAM on the whole instance
 };
 
-/// "prioritized", "pibt", "lacam", "auto".
+/**
+ * @param solver a solver
+ * @return "prioritized", "pibt", "lacam" or "auto"
+ */
 const char* toString(FleetSolver solver);
-/// The solver of a name (as toString()); nullopt for anything else.
+/**
+ * @param name a solver's name, as toString() spells it
+ * @return the solver; nullopt for any other name
+ */
 std::optional<FleetSolver> parseFleetSolver(const std::string& name);
 
 /**

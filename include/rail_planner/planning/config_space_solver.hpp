@@ -21,7 +21,10 @@ enum class ConfigSpaceStatus {
   Interrupted   ///< the interrupt flag was raised
 };
 
-/// "solved", "no_solution", "step_limit", "timeout", "interrupted".
+/**
+ * @param status a status
+ * @return "solved", "no_solution", "step_limit", "timeout" or "interrupted"
+ */
 const char* toString(ConfigSpaceStatus status);
 
 /// Which configuration-space search to run.
@@ -61,10 +64,15 @@ struct ConfigSpaceOptions {
 struct StepPlan {
   std::vector<std::vector<common::StationIndex>> configurations;
 
+  /// @return the number of steps (configurations − 1; 0 when empty)
   std::size_t steps() const { return configurations.empty() ? 0 : configurations.size() - 1; }
-  /// Robot i's station after each step.
+  /**
+   * @param robot a robot's index
+   * @return its station in each configuration
+   * @throw std::out_of_range on a robot index outside the plan
+   */
   std::vector<common::StationIndex> path(std::size_t robot) const;
-  /// Σ over robots of the step after which it stays at its goal for good.
+  /// @return Σ over robots of the step after which it stays at its goal for good
   std::size_t sumOfCosts() const;
 };
 
