@@ -5,4 +5,5 @@ target_sources(rail_planner_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/time_window_planner.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/fleet_planner.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/mapf_mode.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/plan_improver.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/request_loader.cpp)

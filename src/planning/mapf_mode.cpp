@@ -1,5 +1,6 @@
 #include "rail_planner/planning/mapf_mode.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -88,7 +89,23 @@ MapfResult solveMapf(const track::MovingAiMap& map, const std::vector<track::Sce
   fleet_options.max_restarts = options.max_restarts;
   fleet_options.interrupt_flag = options.interrupt_flag;
   fleet_options.unplanned_starts = options.unplanned_starts;
-  const FleetPlan plan = planner.plan(requests, fleet_options);
+  fleet_options.seed = options.seed;
+  FleetPlan plan = planner.plan(requests, fleet_options);
+  const double first_runtime_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const std::size_t first_failures = plan.failures;
+  const double first_sum = plan.sum_of_arrivals;
+  ImprovementStats improvement;
+  if (options.improve_time_s > 0.0) {
+    ImproverOptions improver_options;
+    improver_options.time_limit_s =
+        std::min(options.improve_time_s, options.time_limit_s - first_runtime_s);
+    improver_options.interrupt_flag = options.interrupt_flag;
+    improver_options.seed = options.seed;
+    if (improver_options.time_limit_s > 0.0) {
+      improvement = PlanImprover(planner.planner()).improve(requests, plan, improver_options);
+    }
+  }
 
   MapfResult result;
   result.attempts = plan.attempts;
@@ -119,6 +136,10 @@ MapfResult solveMapf(const track::MovingAiMap& map, const std::vector<track::Sce
     result.agents.push_back(std::move(agent));
   }
   result.solved = result.failures == 0;
+  result.first_soc = static_cast<std::int64_t>(std::llround(first_sum));
+  result.first_failures = first_failures;
+  result.first_runtime_s = first_runtime_s;
+  result.improvement = improvement;
   result.runtime_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;

@@ -2,4 +2,5 @@ rail_planner_add_test(planning_test SOURCES
   time_window_planner_test.cpp
   fleet_planner_test.cpp
   mapf_mode_test.cpp
+  plan_improver_test.cpp
   request_loader_test.cpp)

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "rail_planner/planning/fleet_planner.hpp"
+#include "rail_planner/planning/plan_improver.hpp"
 #include "rail_planner/planning/time_window_planner.hpp"
 #include "rail_planner/timing/itinerary.hpp"
 #include "rail_planner/track/kinematics.hpp"
@@ -64,6 +65,10 @@ struct MapfOptions {
   /// Classic prioritized MAPF (Lazy) by default; Held keeps unplanned agents
   /// as obstacles at their starts, as the rail fleet does.
   UnplannedStarts unplanned_starts = UnplannedStarts::Lazy;
+  /// Seconds for PlanImprover after the first solution (within time_limit_s);
+  /// 0 returns the first solution.
+  double improve_time_s = 0.0;
+  std::uint64_t seed = 1;  ///< the improver's (and the restarts') seed
 };
 
 /// One agent of a MAPF solution.
@@ -88,6 +93,12 @@ struct MapfResult {
   std::size_t attempts = 0;
   std::vector<MapfAgentResult> agents;
   std::vector<timing::Itinerary> itineraries;  ///< one per agent, for validation::validate()
+  /// The first solution's soc, failures and time (before the improver; equal
+  /// to soc, failures and runtime_s when it did not run).
+  std::int64_t first_soc = 0;
+  std::size_t first_failures = 0;
+  double first_runtime_s = 0.0;
+  ImprovementStats improvement;  ///< what the improver did (iterations 0 when it did not run)
 
   /// soc / Σ individual shortest paths (1 when both are 0).
   double socRatio() const;

@@ -1,0 +1,477 @@
+#include "rail_planner/planning/plan_improver.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <stdexcept>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace rail_planner::planning {
+
+using common::kInfiniteTime;
+using common::Time;
+
+const char* toString(NeighbourhoodKind kind) {
+  switch (kind) {
+    case NeighbourhoodKind::DelayedPath: return "delayed_path";
+    case NeighbourhoodKind::Intersection: return "intersection";
+    case NeighbourhoodKind::Random: return "random";
+  }
+  return "unknown";
+}
+
+std::string ImprovementStats::summary() const {
+  char buffer[256];
+  const double change = first_cost > 0.0 ? 100.0 * (final_cost - first_cost) / first_cost : 0.0;
+  std::snprintf(buffer, sizeof(buffer),
+                "cost %.3f -> %.3f (%+.2f %%), failures %zu -> %zu, %zu of %zu neighbourhoods kept, "
+                "last at %.3f s, %.3f s",
+                first_cost, final_cost, change, first_failures, final_failures, improvements,
+                iterations, last_improvement_s, runtime_s);
+  return buffer;
+}
+
+void recountFigures(FleetPlan& plan) {
+  plan.succeeded = 0;
+  plan.failures = 0;
+  plan.sum_of_arrivals = 0.0;
+  plan.sum_of_travel_times = 0.0;
+  plan.makespan = 0.0;
+  plan.total_waiting = 0.0;
+  plan.total_distance_m = 0.0;
+  plan.total_weighted_distance = 0.0;
+  plan.total_turns = 0;
+  for (const RobotPlan& robot : plan.robots) {
+    if (robot.status != PlanStatus::Success) {
+      ++plan.failures;
+      continue;
+    }
+    const timing::Itinerary& itinerary = robot.itinerary;
+    ++plan.succeeded;
+    plan.sum_of_arrivals += itinerary.arrival;
+    plan.sum_of_travel_times += itinerary.travel_time;
+    plan.makespan = std::max(plan.makespan, itinerary.arrival);
+    plan.total_waiting += itinerary.waiting;
+    plan.total_distance_m += itinerary.distance_m;
+    plan.total_weighted_distance += itinerary.weighted_distance;
+    plan.total_turns += itinerary.turns;
+  }
+}
+
+PlanImprover::PlanImprover(TimeWindowPlanner& planner) : planner_(&planner) {}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Costs below this are equal (sums of arrivals in seconds).
+constexpr double kCostEpsilon = 1e-7;
+
+// One improve() call: the plan, the solo routes, the ALNS state.
+class Search {
+ public:
+  Search(TimeWindowPlanner& planner, const std::vector<Request>& requests, FleetPlan& plan,
+         const ImproverOptions& options, Clock::time_point started)
+      : planner_(planner),
+        requests_(requests),
+        plan_(plan),
+        table_(plan.reservations),
+        options_(options),
+        started_(started),
+        deadline_(started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                                std::isfinite(options.time_limit_s) ? std::max(0.0, options.time_limit_s)
+                                                                    : 1e9))),
+        random_(options.seed),
+        size_(std::min(options.neighbourhood_size, requests.size())) {
+    const track::TrackMap& map = planner.configuration().map();
+    for (std::size_t i = 0; i < requests.size(); ++i) index_of_robot_.emplace(requests[i].robot, i);
+    for (common::StationIndex s = 0; s < map.stationCount(); ++s) {
+      if (map.neighbours(s).size() >= 3) junctions_.push_back(s);
+    }
+    weights_.fill(1.0);
+    if (junctions_.empty()) weights_[static_cast<std::size_t>(NeighbourhoodKind::Intersection)] = 0.0;
+  }
+
+  void run(ImprovementStats& stats) {
+    stats_ = &stats;
+    if (requests_.empty() || !planSolo()) return finish();
+    std::vector<std::size_t> neighbourhood;
+    while (!stopped()) {
+      if (plan_.failures == 0 && totalDelay() <= kCostEpsilon) break;  // every robot on its solo time
+      if (wholeFleetExhausted()) break;
+      const NeighbourhoodKind kind = drawKind();
+      neighbourhood.clear();
+      collect(kind, neighbourhood);
+      if (neighbourhood.empty()) continue;
+      const std::size_t k = static_cast<std::size_t>(kind);
+      ++stats.tried[k];
+      ++stats.iterations;
+      const double gain = replan(neighbourhood);
+      if (gain > 0.0) {
+        ++stats.improved[k];
+        ++stats.improvements;
+        stats.last_improvement_s = elapsed();
+      }
+      weights_[k] = (1.0 - options_.reaction) * weights_[k] +
+                    options_.reaction * gain / static_cast<double>(neighbourhood.size());
+      weights_[k] = std::max(weights_[k], 1e-3);  // every kind stays drawable
+      if (options_.progress != nullptr) options_.progress->fetch_add(1);
+    }
+    finish();
+  }
+
+ private:
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - started_).count(); }
+
+  bool interruptRaised() const {
+    return options_.interrupt_flag != nullptr && options_.interrupt_flag->load();
+  }
+
+  bool stopped() {
+    if (interruptRaised()) {
+      stats_->interrupted = true;
+      return true;
+    }
+    if (options_.max_iterations != 0 && stats_->iterations >= options_.max_iterations) return true;
+    return Clock::now() >= deadline_;
+  }
+
+  void finish() {
+    recountFigures(plan_);
+    stats_->final_failures = plan_.failures;
+    stats_->final_cost = plan_.sum_of_arrivals;
+    stats_->weights = weights_;
+    if (interruptRaised()) stats_->interrupted = true;
+  }
+
+  Request requestOf(std::size_t i) const {
+    Request request = requests_[i];
+    request.standing_since = plan_.robots[i].itinerary.visits.front().t_in;
+    return request;
+  }
+
+  TimeWindowPlanner::Result planAgainst(std::size_t i, const reservation::ReservationTable& table) {
+    TimeWindowPlanner::Options plan_options;
+    plan_options.time_limit_s = std::chrono::duration<double>(deadline_ - Clock::now()).count();
+    plan_options.interrupt_flag = options_.interrupt_flag;
+    plan_options.max_expansions = options_.max_expansions_per_robot;
+    if (plan_options.time_limit_s <= 0.0) {
+      TimeWindowPlanner::Result timeout;
+      timeout.status = PlanStatus::Timeout;
+      return timeout;
+    }
+    return planner_.plan(requestOf(i), table, plan_options);
+  }
+
+  // Each robot alone on the free track: the bound its delay is measured from
+  // and the route DelayedPath looks for blockers on. False when time ran out.
+  bool planSolo() {
+    const auto& config = planner_.configuration();
+    const reservation::ReservationTable empty(config.map(), config.kinematics());
+    solo_.resize(requests_.size());
+    delay_.assign(requests_.size(), kInfiniteTime);
+    for (std::size_t i = 0; i < requests_.size(); ++i) {
+      if (stopped()) return false;
+      TimeWindowPlanner::Result result = planAgainst(i, empty);
+      if (result.status == PlanStatus::Timeout || result.status == PlanStatus::Interrupted) return false;
+      if (result) solo_[i] = std::move(result.itinerary);
+      updateDelay(i);
+    }
+    return true;
+  }
+
+  void updateDelay(std::size_t i) {
+    const RobotPlan& robot = plan_.robots[i];
+    if (robot.status != PlanStatus::Success) {
+      delay_[i] = kInfiniteTime;
+    } else if (solo_[i].empty()) {
+      delay_[i] = 0.0;  // cannot happen for a robot with a route; harmless
+    } else {
+      delay_[i] = std::max(0.0, robot.itinerary.arrival - solo_[i].arrival);
+    }
+  }
+
+  double totalDelay() const {
+    double total = 0.0;
+    for (const double d : delay_) total += d;
+    return total;
+  }
+
+  // With the whole fleet as the neighbourhood an iteration is a restart in a
+  // random order; once every order of a small fleet was tried, stop.
+  bool wholeFleetExhausted() const {
+    if (size_ < requests_.size() || requests_.size() > 5) return false;
+    std::size_t orders = 1;
+    for (std::size_t n = 2; n <= requests_.size(); ++n) orders *= n;
+    return tried_orders_.size() >= orders;
+  }
+
+  NeighbourhoodKind drawKind() {
+    const double total = std::accumulate(weights_.begin(), weights_.end(), 0.0);
+    double pick = std::uniform_real_distribution<double>(0.0, total)(random_);
+    for (std::size_t k = 0; k < kNeighbourhoodKindCount; ++k) {
+      if (weights_[k] <= 0.0) continue;
+      if (pick < weights_[k]) return static_cast<NeighbourhoodKind>(k);
+      pick -= weights_[k];
+    }
+    return NeighbourhoodKind::Random;
+  }
+
+  void collect(NeighbourhoodKind kind, std::vector<std::size_t>& out) {
+    in_neighbourhood_.assign(requests_.size(), 0);
+    if (kind == NeighbourhoodKind::DelayedPath) collectDelayed(out);
+    if (kind == NeighbourhoodKind::Intersection) collectIntersection(out);
+    // Random, and the top-up of a neighbourhood with fewer than two robots.
+    const std::size_t wanted = kind == NeighbourhoodKind::Random ? size_ : std::min<std::size_t>(2, size_);
+    std::uniform_int_distribution<std::size_t> any(0, requests_.size() - 1);
+    while (out.size() < wanted) add(any(random_), out);
+  }
+
+  void add(std::size_t i, std::vector<std::size_t>& out) {
+    if (out.size() >= size_ || in_neighbourhood_[i] != 0) return;
+    in_neighbourhood_[i] = 1;
+    out.push_back(i);
+  }
+
+  // The robots holding a station during [from, until], in hold order.
+  void holdersAt(common::StationIndex station, Time from, Time until, std::vector<std::size_t>& out) {
+    for (const reservation::StationHold& hold : table_.stationHolds(station)) {
+      if (hold.t_in > until) break;
+      if (hold.t_out < from || hold.kind == reservation::HoldKind::Closure) continue;
+      const auto found = index_of_robot_.find(hold.robot);
+      if (found != index_of_robot_.end()) add(found->second, out);
+      if (out.size() >= size_) return;
+    }
+  }
+
+  // The most delayed robot not tried lately, then the robots in the way of
+  // its solo route during its delay, then those in the way of theirs.
+  void collectDelayed(std::vector<std::size_t>& out) {
+    std::size_t pick = requests_.size();
+    for (int round = 0; round < 2 && pick == requests_.size(); ++round) {
+      for (std::size_t i = 0; i < requests_.size(); ++i) {
+        if (delay_[i] <= kCostEpsilon || solo_[i].empty() || tabu_.count(i) != 0) continue;
+        if (pick == requests_.size() || delay_[i] > delay_[pick]) pick = i;
+      }
+      if (pick == requests_.size()) tabu_.clear();
+    }
+    if (pick == requests_.size()) return;
+    tabu_.insert(pick);
+    add(pick, out);
+    for (std::size_t next = 0; next < out.size() && out.size() < size_; ++next) {
+      const std::size_t robot = out[next];
+      if (solo_[robot].empty()) continue;
+      const double delay = std::isfinite(delay_[robot]) ? delay_[robot] : plan_.makespan;
+      for (const timing::Visit& visit : solo_[robot].visits) {
+        const Time until = std::isfinite(visit.t_out) ? visit.t_out + delay : kInfiniteTime;
+        holdersAt(visit.station, visit.t_in, until, out);
+        if (out.size() >= size_) break;
+      }
+    }
+  }
+
+  // A place where routes meet at some time: a station where a delayed robot
+  // waited longest (half the draws) or a random junction at a random visit;
+  // then the robots nearest to it in hops and time.
+  void collectIntersection(std::vector<std::size_t>& out) {
+    common::StationIndex centre = common::kNoStation;
+    Time from = 0.0;
+    Time until = 0.0;
+    std::vector<std::size_t> delayed;
+    for (std::size_t i = 0; i < requests_.size(); ++i) {
+      if (delay_[i] > kCostEpsilon && std::isfinite(delay_[i])) delayed.push_back(i);
+    }
+    if (!delayed.empty() && std::bernoulli_distribution(0.5)(random_)) {
+      const std::size_t robot =
+          delayed[std::uniform_int_distribution<std::size_t>(0, delayed.size() - 1)(random_)];
+      const auto& visits = plan_.robots[robot].itinerary.visits;
+      double longest = -1.0;
+      for (std::size_t v = 0; v + 1 < visits.size(); ++v) {
+        const double dwell = visits[v].t_out - visits[v].t_in;
+        if (dwell > longest) {
+          longest = dwell;
+          centre = visits[v].station;
+          from = visits[v].t_in;
+          until = visits[v].t_out;
+        }
+      }
+    }
+    for (int attempt = 0; centre == common::kNoStation && attempt < 8; ++attempt) {
+      const common::StationIndex junction =
+          junctions_[std::uniform_int_distribution<std::size_t>(0, junctions_.size() - 1)(random_)];
+      const auto& holds = table_.stationHolds(junction);
+      if (holds.empty()) continue;
+      const auto& hold = holds[std::uniform_int_distribution<std::size_t>(0, holds.size() - 1)(random_)];
+      centre = junction;
+      from = hold.t_in;
+      until = std::isfinite(hold.t_out) ? hold.t_out : hold.t_in;
+    }
+    if (centre == common::kNoStation) return;
+    // Breadth-first over a few dozen stations; score = hops + time apart.
+    const track::TrackMap& map = planner_.configuration().map();
+    constexpr std::size_t kStations = 48;
+    std::vector<std::pair<double, std::size_t>> candidates;
+    std::unordered_map<common::StationIndex, int> hops{{centre, 0}};
+    std::deque<common::StationIndex> queue{centre};
+    std::unordered_map<std::size_t, double> best;
+    while (!queue.empty() && hops.size() <= kStations) {
+      const common::StationIndex s = queue.front();
+      queue.pop_front();
+      const int h = hops[s];
+      for (const reservation::StationHold& hold : table_.stationHolds(s)) {
+        if (hold.kind == reservation::HoldKind::Closure) continue;
+        const auto found = index_of_robot_.find(hold.robot);
+        if (found == index_of_robot_.end()) continue;
+        const double apart = std::max({0.0, hold.t_in - until, from - hold.t_out});
+        const double score = h + apart;
+        const auto [it, inserted] = best.emplace(found->second, score);
+        if (!inserted) it->second = std::min(it->second, score);
+      }
+      for (const track::Adjacent& next : map.neighbours(s)) {
+        if (hops.emplace(next.station, h + 1).second) queue.push_back(next.station);
+      }
+    }
+    for (const auto& [robot, score] : best) candidates.emplace_back(score, robot);
+    std::sort(candidates.begin(), candidates.end());
+    for (const auto& candidate : candidates) add(candidate.second, out);
+  }
+
+  // Puts the old routes back (the new ones, complete or not, are released).
+  void restore(const std::vector<std::pair<std::size_t, RobotPlan>>& old) {
+    for (const auto& [i, robot] : old) table_.release(requests_[i].robot);
+    for (const auto& [i, robot] : old) {
+      plan_.robots[i] = robot;
+      const timing::Itinerary& itinerary = robot.itinerary;
+      if (robot.status == PlanStatus::Success) {
+        table_.reserve(itinerary);
+      } else {
+        table_.holdStation(requests_[i].robot, itinerary.visits.front().station,
+                           itinerary.visits.front().t_in);
+      }
+    }
+  }
+
+  // Re-plans a neighbourhood in a random order; keeps it when the cost falls.
+  // Returns the cost removed (0 when the old routes were put back).
+  double replan(std::vector<std::size_t>& neighbourhood) {
+    std::vector<std::pair<std::size_t, RobotPlan>> old;
+    old.reserve(neighbourhood.size());
+    std::size_t old_failures = 0;
+    double old_cost = 0.0;
+    for (const std::size_t i : neighbourhood) {
+      old.emplace_back(i, plan_.robots[i]);
+      if (plan_.robots[i].status == PlanStatus::Success) {
+        old_cost += plan_.robots[i].itinerary.arrival;
+      } else {
+        ++old_failures;
+      }
+      table_.release(requests_[i].robot);
+    }
+    std::shuffle(neighbourhood.begin(), neighbourhood.end(), random_);
+    if (neighbourhood.size() == requests_.size()) tried_orders_.insert(hashOrder(neighbourhood));
+    double new_cost = 0.0;
+    bool complete = true;
+    for (const std::size_t i : neighbourhood) {
+      TimeWindowPlanner::Result result = planAgainst(i, table_);
+      if (!result) {
+        complete = false;
+        break;
+      }
+      RobotPlan& robot = plan_.robots[i];
+      robot.status = PlanStatus::Success;
+      robot.message.clear();
+      robot.expansions = result.expansions;
+      robot.itinerary = std::move(result.itinerary);
+      table_.reserve(robot.itinerary);
+      new_cost += robot.itinerary.arrival;
+    }
+    if (!complete || (old_failures == 0 && new_cost >= old_cost - kCostEpsilon)) {
+      restore(old);
+      return 0.0;
+    }
+    for (const std::size_t i : neighbourhood) updateDelay(i);
+    recountFigures(plan_);
+    const double per_failure = plan_.succeeded > 0 ? plan_.sum_of_arrivals / plan_.succeeded : 1.0;
+    return std::max(0.0, old_cost - new_cost) + static_cast<double>(old_failures) * per_failure;
+  }
+
+  static std::uint64_t hashOrder(const std::vector<std::size_t>& order) {
+    std::uint64_t h = 1469598103934665603ull;
+    for (const std::size_t i : order) {
+      h ^= static_cast<std::uint64_t>(i) + 0x9e3779b97f4a7c15ull;
+      h *= 1099511628211ull;
+    }
+    return h;
+  }
+
+  TimeWindowPlanner& planner_;
+  const std::vector<Request>& requests_;
+  FleetPlan& plan_;
+  reservation::ReservationTable& table_;
+  const ImproverOptions& options_;
+  Clock::time_point started_;
+  Clock::time_point deadline_;
+  std::mt19937_64 random_;
+  std::size_t size_;
+  ImprovementStats* stats_ = nullptr;
+  std::unordered_map<common::RobotId, std::size_t> index_of_robot_;
+  std::vector<common::StationIndex> junctions_;
+  std::array<double, kNeighbourhoodKindCount> weights_{};
+  std::vector<timing::Itinerary> solo_;
+  std::vector<double> delay_;
+  std::vector<std::uint8_t> in_neighbourhood_;
+  std::unordered_set<std::size_t> tabu_;
+  std::unordered_set<std::uint64_t> tried_orders_;
+};
+
+}  // namespace
+
+ImprovementStats PlanImprover::improve(const std::vector<Request>& requests, FleetPlan& plan,
+                                       const ImproverOptions& options) {
+  const auto started = Clock::now();
+  if (requests.size() != plan.robots.size()) {
+    throw std::invalid_argument("[PlanImprover::improve] " + std::to_string(requests.size()) +
+                                " requests for a plan of " + std::to_string(plan.robots.size()) +
+                                " robots");
+  }
+  for (std::size_t i = 0; i < requests.size(); ++i) {
+    if (requests[i].robot != plan.robots[i].robot) {
+      throw std::invalid_argument("[PlanImprover::improve] request " + std::to_string(i) +
+                                  " is for robot " + std::to_string(requests[i].robot) +
+                                  ", the plan's robot " + std::to_string(i) + " is " +
+                                  std::to_string(plan.robots[i].robot));
+    }
+    if (plan.robots[i].itinerary.empty()) {
+      throw std::invalid_argument("[PlanImprover::improve] robot " +
+                                  std::to_string(requests[i].robot) + " has an empty itinerary");
+    }
+  }
+  if (options.neighbourhood_size == 0) {
+    throw std::invalid_argument("[PlanImprover::improve] neighbourhood_size must be >= 1");
+  }
+  if (!(options.reaction > 0.0 && options.reaction <= 1.0)) {
+    throw std::invalid_argument("[PlanImprover::improve] reaction must be in (0, 1]");
+  }
+  if (std::isnan(options.time_limit_s)) {
+    throw std::invalid_argument("[PlanImprover::improve] the time limit is NaN");
+  }
+  if (&plan.reservations.map() != &planner_->configuration().map()) {
+    throw std::invalid_argument("[PlanImprover::improve] the plan is for another map");
+  }
+  recountFigures(plan);
+  ImprovementStats stats;
+  stats.first_failures = plan.failures;
+  stats.first_cost = plan.sum_of_arrivals;
+  Search search(*planner_, requests, plan, options, started);
+  search.run(stats);
+  stats.runtime_s = std::chrono::duration<double>(Clock::now() - started).count();
+  return stats;
+}
+
+}  // namespace rail_planner::planning

@@ -1,0 +1,410 @@
+#include "rail_planner/planning/plan_improver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <deque>
+#include <map>
+#include <random>
+#include <set>
+#include <string>
+#include <thread>
+#include <tuple>
+
+#include "planning_test_support.hpp"
+#include "rail_planner/planning/fleet_planner.hpp"
+#include "rail_planner/planning/mapf_mode.hpp"
+#include "rail_planner/track/moving_ai_loader.hpp"
+
+namespace rail_planner::planning {
+namespace {
+
+using common::kInfiniteTime;
+using common::StationIndex;
+using test::expectConflictFree;
+
+/// A random W×H grid with `density` obstacles, and `count` agents with
+/// distinct starts and distinct goals in its largest-ish component.
+struct GridInstance {
+  track::MovingAiMap map;
+  std::vector<track::ScenarioAgent> agents;
+};
+
+GridInstance randomGrid(std::uint32_t seed, int width, int height, double density, std::size_t count) {
+  std::mt19937 random(seed);
+  std::bernoulli_distribution blocked(density);
+  std::string text = "type octile\nheight " + std::to_string(height) + "\nwidth " +
+                     std::to_string(width) + "\nmap\n";
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) text += blocked(random) ? '@' : '.';
+    text += '\n';
+  }
+  GridInstance instance{track::parseMovingAiMap(text, "random.map", 1.0), {}};
+  const track::MovingAiMap& map = instance.map;
+  // The component of the first free cell with the most reachable cells among a few tries.
+  std::vector<StationIndex> component;
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    const auto seedStation = static_cast<StationIndex>(random() % map.track.stationCount());
+    std::vector<char> seen(map.track.stationCount(), 0);
+    std::vector<StationIndex> reached{seedStation};
+    seen[seedStation] = 1;
+    for (std::size_t i = 0; i < reached.size(); ++i) {
+      for (const auto& next : map.track.neighbours(reached[i])) {
+        if (!seen[next.station]) {
+          seen[next.station] = 1;
+          reached.push_back(next.station);
+        }
+      }
+    }
+    if (reached.size() > component.size()) component = reached;
+  }
+  EXPECT_GE(component.size(), count);
+  std::vector<StationIndex> starts = component;
+  std::vector<StationIndex> goals = component;
+  std::shuffle(starts.begin(), starts.end(), random);
+  std::shuffle(goals.begin(), goals.end(), random);
+  for (std::size_t i = 0; i < count; ++i) {
+    track::ScenarioAgent agent;
+    agent.start = map.cell_of_station[starts[i]];
+    agent.goal = map.cell_of_station[goals[i]];
+    instance.agents.push_back(agent);
+  }
+  return instance;
+}
+
+std::vector<Request> mapfRequests(const GridInstance& instance) {
+  std::vector<Request> requests;
+  for (std::size_t i = 0; i < instance.agents.size(); ++i) {
+    Request request;
+    request.robot = static_cast<common::RobotId>(i);
+    request.start = *instance.map.stationAt(instance.agents[i].start.x, instance.agents[i].start.y);
+    request.goal = *instance.map.stationAt(instance.agents[i].goal.x, instance.agents[i].goal.y);
+    requests.push_back(request);
+  }
+  return requests;
+}
+
+/**
+ * The MAPF checker on integer timesteps, independent of the validator: every
+ * path a chain of 4-neighbours without gaps from timestep 0, no two agents on
+ * one cell at a timestep, no two swapping across an edge. Returns the conflicts.
+ */
+std::size_t mapfConflicts(const track::MovingAiMap& map, const FleetPlan& plan) {
+  std::vector<std::vector<MapfPathEntry>> paths;
+  std::int64_t horizon = 0;
+  for (const RobotPlan& robot : plan.robots) {
+    paths.push_back(toMapfPath(map, robot.itinerary));
+    const auto& path = paths.back();
+    EXPECT_EQ(path.front().t_in, 0);
+    for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+      EXPECT_EQ(path[i + 1].t_in, *path[i].t_out + 1);
+      EXPECT_EQ(std::abs(path[i].cell.x - path[i + 1].cell.x) + std::abs(path[i].cell.y - path[i + 1].cell.y), 1);
+    }
+    horizon = std::max(horizon, path.back().t_in);
+  }
+  const auto cellAt = [](const std::vector<MapfPathEntry>& path, std::int64_t t) {
+    for (const MapfPathEntry& entry : path) {
+      if (t >= entry.t_in && (!entry.t_out || t <= *entry.t_out)) return entry.cell;
+    }
+    return path.back().cell;
+  };
+  std::size_t conflicts = 0;
+  for (std::int64_t t = 0; t <= horizon + 1; ++t) {
+    std::set<std::pair<int, int>> occupied;
+    std::set<std::tuple<int, int, int, int>> moves;
+    for (const auto& path : paths) {
+      const track::GridCell here = cellAt(path, t);
+      const track::GridCell next = cellAt(path, t + 1);
+      if (!occupied.emplace(here.x, here.y).second) ++conflicts;
+      if (next != here) {
+        if (moves.count({next.x, next.y, here.x, here.y}) != 0) ++conflicts;
+        moves.emplace(here.x, here.y, next.x, next.y);
+      }
+    }
+  }
+  return conflicts;
+}
+
+/// The plan's reservations hold exactly its itineraries: every robot
+/// re-reserved from scratch gives the same counts.
+void expectTableMatches(const FleetPlan& plan, const track::TrackMap& map,
+                        const track::Kinematics& kinematics) {
+  reservation::ReservationTable rebuilt(map, kinematics);
+  for (const RobotPlan& robot : plan.robots) {
+    if (robot.status == PlanStatus::Success) {
+      rebuilt.reserve(robot.itinerary);
+    } else {
+      rebuilt.holdStation(robot.robot, robot.itinerary.visits.front().station,
+                          robot.itinerary.visits.front().t_in);
+    }
+  }
+  EXPECT_EQ(plan.reservations.holdCount(), rebuilt.holdCount() + plan.reservations.closures().size());
+  EXPECT_EQ(plan.reservations.passageCount(), rebuilt.passageCount());
+}
+
+TEST(PlanImproverTest, RandomGridsImprovedPlansAreValidAndNeverCostlier) {
+  std::size_t improved_instances = 0;
+  for (std::uint32_t seed = 1; seed <= 8; ++seed) {
+    const GridInstance instance = randomGrid(seed, 16, 16, 0.2, 24 + 4 * seed);
+    const auto requests = mapfRequests(instance);
+    const auto kinematics = mapfKinematics();
+    FleetPlanner planner(TimeWindowPlanner::Configuration(instance.map.track, kinematics));
+    FleetOptions fleet_options;
+    fleet_options.unplanned_starts = UnplannedStarts::Lazy;
+    fleet_options.max_restarts = 3;
+    FleetPlan plan = planner.plan(requests, fleet_options);
+    expectConflictFree(instance.map.track, kinematics, plan.itineraries(), {},
+                       validation::ValidatorOptions::mapf());
+    const double first = plan.sum_of_arrivals;
+    const std::size_t first_failures = plan.failures;
+
+    ImproverOptions options;
+    options.time_limit_s = 60.0;
+    options.max_iterations = 150;
+    options.seed = seed;
+    const ImprovementStats stats = PlanImprover(planner.planner()).improve(requests, plan, options);
+    SCOPED_TRACE("seed " + std::to_string(seed) + ": " + stats.summary());
+    expectConflictFree(instance.map.track, kinematics, plan.itineraries(), {},
+                       validation::ValidatorOptions::mapf());
+    EXPECT_EQ(mapfConflicts(instance.map, plan), 0u);
+    expectTableMatches(plan, instance.map.track, kinematics);
+    EXPECT_LE(plan.failures, first_failures);
+    if (plan.failures == first_failures) {
+      EXPECT_LE(plan.sum_of_arrivals, first + 1e-9);
+    }
+    EXPECT_EQ(stats.first_failures, first_failures);
+    EXPECT_DOUBLE_EQ(stats.first_cost, first);
+    EXPECT_DOUBLE_EQ(stats.final_cost, plan.sum_of_arrivals);
+    EXPECT_EQ(stats.final_failures, plan.failures);
+    EXPECT_LE(stats.iterations, options.max_iterations);
+    EXPECT_LE(stats.improvements, stats.iterations);
+    std::size_t tried = 0;
+    for (const std::size_t n : stats.tried) tried += n;
+    EXPECT_EQ(tried, stats.iterations);
+    for (std::size_t i = 0; i < requests.size(); ++i) {
+      const RobotPlan& robot = plan.robots[i];
+      EXPECT_EQ(robot.robot, requests[i].robot);
+      if (robot.status != PlanStatus::Success) continue;
+      EXPECT_EQ(robot.itinerary.visits.front().station, requests[i].start);
+      EXPECT_EQ(robot.itinerary.visits.back().station, requests[i].goal);
+      EXPECT_EQ(robot.itinerary.visits.front().t_in, 0.0);
+    }
+    if (stats.improvements > 0 && plan.sum_of_arrivals < first) ++improved_instances;
+  }
+  // Dense random grids leave prioritized planning room: the search finds it.
+  EXPECT_GE(improved_instances, 6u);
+}
+
+TEST(PlanImproverTest, SameSeedSamePlan) {
+  const GridInstance instance = randomGrid(11, 16, 16, 0.2, 40);
+  const auto requests = mapfRequests(instance);
+  const auto kinematics = mapfKinematics();
+  const auto run = [&](std::uint64_t seed) {
+    FleetPlanner planner(TimeWindowPlanner::Configuration(instance.map.track, kinematics));
+    FleetOptions fleet_options;
+    fleet_options.unplanned_starts = UnplannedStarts::Lazy;
+    FleetPlan plan = planner.plan(requests, fleet_options);
+    ImproverOptions options;
+    options.time_limit_s = 60.0;
+    options.max_iterations = 80;
+    options.seed = seed;
+    const ImprovementStats stats = PlanImprover(planner.planner()).improve(requests, plan, options);
+    return std::make_pair(plan, stats);
+  };
+  const auto [a, stats_a] = run(5);
+  const auto [b, stats_b] = run(5);
+  ASSERT_EQ(a.robots.size(), b.robots.size());
+  EXPECT_EQ(stats_a.improvements, stats_b.improvements);
+  EXPECT_EQ(stats_a.tried, stats_b.tried);
+  EXPECT_DOUBLE_EQ(a.sum_of_arrivals, b.sum_of_arrivals);
+  for (std::size_t i = 0; i < a.robots.size(); ++i) {
+    const auto& va = a.robots[i].itinerary.visits;
+    const auto& vb = b.robots[i].itinerary.visits;
+    ASSERT_EQ(va.size(), vb.size()) << "robot " << i;
+    for (std::size_t v = 0; v < va.size(); ++v) {
+      EXPECT_EQ(va[v].station, vb[v].station);
+      EXPECT_EQ(va[v].t_in, vb[v].t_in);
+      EXPECT_EQ(va[v].t_out, vb[v].t_out);
+    }
+  }
+  EXPECT_GT(stats_a.improvements, 0u);
+}
+
+TEST(PlanImproverTest, AnInterruptMidSearchReturnsAValidPlan) {
+  const GridInstance instance = randomGrid(3, 24, 24, 0.2, 90);
+  const auto requests = mapfRequests(instance);
+  const auto kinematics = mapfKinematics();
+  FleetPlanner planner(TimeWindowPlanner::Configuration(instance.map.track, kinematics));
+  FleetOptions fleet_options;
+  fleet_options.unplanned_starts = UnplannedStarts::Lazy;
+  FleetPlan plan = planner.plan(requests, fleet_options);
+  const double first = plan.sum_of_arrivals;
+  const std::size_t first_failures = plan.failures;
+
+  std::atomic<bool> interrupt{false};
+  std::atomic<std::size_t> progress{0};
+  // Raised while the search runs: after a few neighbourhoods, at whatever
+  // point of the next one it lands.
+  std::thread raiser([&] {
+    while (progress.load() < 5) std::this_thread::yield();
+    interrupt.store(true);
+  });
+  ImproverOptions options;
+  options.time_limit_s = 600.0;  // only the interrupt ends it
+  options.interrupt_flag = &interrupt;
+  options.progress = &progress;
+  const ImprovementStats stats = PlanImprover(planner.planner()).improve(requests, plan, options);
+  raiser.join();
+  EXPECT_TRUE(stats.interrupted);
+  EXPECT_GE(stats.iterations, 5u);
+  expectConflictFree(instance.map.track, kinematics, plan.itineraries(), {},
+                     validation::ValidatorOptions::mapf());
+  EXPECT_EQ(mapfConflicts(instance.map, plan), 0u);
+  expectTableMatches(plan, instance.map.track, kinematics);
+  EXPECT_LE(plan.failures, first_failures);
+  if (plan.failures == first_failures) {
+    EXPECT_LE(plan.sum_of_arrivals, first + 1e-9);
+  }
+
+  // Raised before the call: nothing changes.
+  const FleetPlan before = plan;
+  const ImprovementStats none = PlanImprover(planner.planner()).improve(requests, plan, options);
+  EXPECT_TRUE(none.interrupted);
+  EXPECT_EQ(none.iterations, 0u);
+  EXPECT_DOUBLE_EQ(plan.sum_of_arrivals, before.sum_of_arrivals);
+}
+
+TEST(PlanImproverTest, RailTracksWithReleasesDeadlinesAndClosures) {
+  std::size_t improved = 0;
+  for (std::uint32_t seed = 1; seed <= 8; ++seed) {
+    for (const int max_per_segment : {1, 4}) {
+      const auto kinematics = test::railKinematics(max_per_segment);
+      const auto map = rail_planner::test::randomLatticeTrack(seed, 7, 9, seed % 3 == 0 ? 0.1 : 0.5);
+      const TimeWindowPlanner::Configuration config(map, kinematics);
+      FleetPlanner planner(config);
+      std::mt19937 random(seed * 13 + static_cast<std::uint32_t>(max_per_segment));
+      const std::size_t count = 10 + seed % 8;
+      const auto starts = test::distinctStations(random, count + 1, map.stationCount());
+      const auto goals = test::distinctStations(random, count, map.stationCount());
+      // One station closed for a while, off every start and goal.
+      reservation::ReservationTable initial(map, kinematics);
+      timing::Closure closure;
+      closure.resource = timing::Closure::Resource::Station;
+      closure.index = starts[count];
+      closure.from = 5.0;
+      closure.until = 40.0;
+      bool closed_is_goal = false;
+      for (const StationIndex goal : goals) closed_is_goal = closed_is_goal || goal == starts[count];
+      if (!closed_is_goal) initial.addClosure(closure);
+      std::uniform_real_distribution<double> release(0.0, 10.0);
+      std::vector<Request> requests;
+      for (std::size_t i = 0; i < count; ++i) {
+        Request request;
+        request.robot = static_cast<common::RobotId>(200 + i);
+        request.priority = 1 + static_cast<int>(i % 3);
+        request.start = starts[i];
+        request.goal = goals[i];
+        request.release_time = release(random);
+        if (i % 4 == 0) request.deadline = request.release_time + 200.0;
+        requests.push_back(request);
+      }
+      FleetOptions fleet_options;
+      fleet_options.unplanned_starts = seed % 2 == 0 ? UnplannedStarts::Held : UnplannedStarts::Lazy;
+      FleetPlan plan = planner.plan(requests, initial, fleet_options);
+      const double first = plan.sum_of_arrivals;
+      const std::size_t first_failures = plan.failures;
+      ImproverOptions options;
+      options.time_limit_s = 60.0;
+      options.max_iterations = 60;
+      options.seed = seed;
+      const ImprovementStats stats = PlanImprover(planner.planner()).improve(requests, plan, options);
+      SCOPED_TRACE("seed " + std::to_string(seed) + " capacity " + std::to_string(max_per_segment) +
+                   ": " + stats.summary());
+      expectConflictFree(map, kinematics, plan.itineraries(), initial.closures());
+      EXPECT_LE(plan.failures, first_failures);
+      if (plan.failures == first_failures) {
+        EXPECT_LE(plan.sum_of_arrivals, first + 1e-9);
+      }
+      for (std::size_t i = 0; i < count; ++i) {
+        const RobotPlan& robot = plan.robots[i];
+        if (robot.status != PlanStatus::Success) continue;
+        EXPECT_LE(robot.itinerary.arrival, requests[i].deadline + 1e-9);
+        EXPECT_GE(robot.itinerary.departure,
+                  requests[i].release_time + config.windowModel().startExit() - 1e-9);
+        EXPECT_EQ(robot.itinerary.visits.back().station, requests[i].goal);
+        test::expectMatchesRouteTiming(map, config.windowModel(), robot.itinerary);
+      }
+      if (plan.sum_of_arrivals < first - 1e-9 || plan.failures < first_failures) ++improved;
+    }
+  }
+  EXPECT_GE(improved, 4u);
+}
+
+TEST(PlanImproverTest, AnInfeasibleSwapEndsAfterEveryOrderWasTried) {
+  const auto map = track::parseMovingAiMap("type octile\nheight 1\nwidth 2\nmap\n..\n", "2x1.map");
+  const auto kinematics = mapfKinematics();
+  FleetPlanner planner(TimeWindowPlanner::Configuration(map.track, kinematics));
+  std::vector<Request> requests(2);
+  requests[0].robot = 0;
+  requests[0].start = 0;
+  requests[0].goal = 1;
+  requests[1].robot = 1;
+  requests[1].start = 1;
+  requests[1].goal = 0;
+  FleetOptions fleet_options;
+  fleet_options.unplanned_starts = UnplannedStarts::Lazy;
+  FleetPlan plan = planner.plan(requests, fleet_options);
+  ASSERT_EQ(plan.failures, 2u);
+  ImproverOptions options;
+  options.time_limit_s = 600.0;  // ends by itself
+  const ImprovementStats stats = PlanImprover(planner.planner()).improve(requests, plan, options);
+  EXPECT_LE(stats.iterations, 10u);  // both orders (a few draws may repeat one)
+  EXPECT_EQ(stats.improvements, 0u);
+  EXPECT_EQ(plan.failures, 2u);
+  expectConflictFree(map.track, kinematics, plan.itineraries(), {}, validation::ValidatorOptions::mapf());
+}
+
+TEST(PlanImproverTest, RejectsAPlanForOtherRequests) {
+  const GridInstance instance = randomGrid(2, 8, 8, 0.1, 6);
+  auto requests = mapfRequests(instance);
+  FleetPlanner planner(TimeWindowPlanner::Configuration(instance.map.track, mapfKinematics()));
+  FleetPlan plan = planner.plan(requests);
+  PlanImprover improver(planner.planner());
+  auto fewer = requests;
+  fewer.pop_back();
+  EXPECT_THROW(improver.improve(fewer, plan), std::invalid_argument);
+  auto renamed = requests;
+  renamed[2].robot = 77;
+  EXPECT_THROW(improver.improve(renamed, plan), std::invalid_argument);
+  ImproverOptions bad;
+  bad.neighbourhood_size = 0;
+  EXPECT_THROW(improver.improve(requests, plan, bad), std::invalid_argument);
+  bad = ImproverOptions{};
+  bad.reaction = 0.0;
+  EXPECT_THROW(improver.improve(requests, plan, bad), std::invalid_argument);
+}
+
+TEST(PlanImproverTest, SolveMapfReportsTheFirstAndTheImprovedSolution) {
+  const GridInstance instance = randomGrid(9, 16, 16, 0.2, 45);
+  MapfOptions options;
+  options.improve_time_s = 0.3;
+  const MapfResult result = solveMapf(instance.map, instance.agents, options);
+  expectConflictFree(instance.map.track, mapfKinematics(), result.itineraries, {},
+                     validation::ValidatorOptions::mapf());
+  EXPECT_LE(result.failures, result.first_failures);
+  if (result.failures == result.first_failures) {
+    EXPECT_LE(result.soc, result.first_soc);
+  }
+  EXPECT_GE(result.soc, result.sum_of_shortest);
+  EXPECT_EQ(static_cast<double>(result.soc), result.improvement.final_cost);
+  EXPECT_LE(result.first_runtime_s, result.runtime_s);
+
+  MapfOptions first_only;
+  const MapfResult first = solveMapf(instance.map, instance.agents, first_only);
+  EXPECT_EQ(first.improvement.iterations, 0u);
+  EXPECT_EQ(first.first_soc, first.soc);
+  EXPECT_EQ(first.first_soc, result.first_soc);  // the same first solution either way
+}
+
+}  // namespace
+}  // namespace rail_planner::planning
