@@ -1,20 +1,28 @@
-// `rail_planner fleet --config FILE --requests FILE --out plan.json [--horizon S]`:
+// `rail_planner fleet --config FILE --requests FILE --out plan.json [--horizon S] [--improve S]`:
 // prioritized time-window planning of a set of requests (format:
 // docs/fleet_requests.md) on a workshop; a fleet session adopts the plan and
 // writes it as plan.json (docs/plan_schema.md). Prints one line per robot and a summary; exit code 0 when
 // every robot has a route, 3 when some have none (1 on errors, 2 for files
 // that cannot be used).
+#include <algorithm>
+#include <cctype>
+#include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
 #include "cli/session_flags.hpp"
 #include "rail_planner/planning/fleet_planner.hpp"
+#include "rail_planner/planning/plan_improver.hpp"
 #include "rail_planner/planning/request_loader.hpp"
 #include "rail_planner/session/fleet_session.hpp"
 #include "rail_planner/session/session_options.hpp"
@@ -33,7 +41,34 @@ struct FleetArguments {
   bool quiet = false;
   std::optional<double> horizon_s;
   track::SessionSettings session;  ///< --late-tolerance, --ahead-tolerance, --call-deadline
+  double improve_s = 1.0;
+  std::uint64_t seed = 1;
 };
+
+// plan.json with the first and the final cost added (readers ignore keys
+// they do not know: docs/plan_schema.md).
+std::string withImprovement(const std::string& document, const planning::ImprovementStats& stats,
+                            const FleetArguments& args, double first_s) {
+  const nlohmann::ordered_json record{
+      {"first_solution",
+       {{"sum_of_arrivals", stats.first_cost}, {"failures", stats.first_failures}, {"runtime_s", first_s}}},
+      {"improvement",
+       {{"budget_s", args.improve_s},
+        {"sum_of_arrivals", stats.final_cost},
+        {"failures", stats.final_failures},
+        {"iterations", stats.iterations},
+        {"improvements", stats.improvements},
+        {"last_improvement_s", stats.last_improvement_s},
+        {"runtime_s", stats.runtime_s},
+        {"seed", args.seed}}}};
+  const std::size_t close = document.rfind('}');
+  if (close == std::string::npos) return document;
+  std::string text = document.substr(0, close);
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
+  text += ",\n  \"first_solution\": " + record["first_solution"].dump() + ",\n  \"improvement\": " +
+          record["improvement"].dump() + "\n}\n";
+  return text;
+}
 
 void runFleet(const FleetArguments& args) {
   const track::WorkshopConfig config = track::loadWorkshopConfig(args.config);
@@ -46,7 +81,19 @@ void runFleet(const FleetArguments& args) {
   options.max_restarts = args.restarts;
   options.unplanned_starts =
       args.lazy_starts ? planning::UnplannedStarts::Lazy : planning::UnplannedStarts::Held;
-  const planning::FleetPlan plan = planner.plan(requests, options);
+  const auto started = std::chrono::steady_clock::now();
+  planning::FleetPlan plan = planner.plan(requests, options);
+  // The anytime improver within what is left of the time limit.
+  const double first_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  planning::ImproverOptions improver_options;
+  improver_options.time_limit_s = std::min(args.improve_s, args.time_limit_s - first_s);
+  improver_options.seed = args.seed;
+  planning::ImprovementStats improvement;
+  improvement.first_cost = improvement.final_cost = plan.sum_of_arrivals;
+  improvement.first_failures = improvement.final_failures = plan.failures;
+  if (improver_options.time_limit_s > 0.0) {
+    improvement = planning::PlanImprover(planner.planner()).improve(requests, plan, improver_options);
+  }
 
   // The session adopts the plan as it is (so it could take events next) and
   // writes it.
@@ -59,7 +106,9 @@ void runFleet(const FleetArguments& args) {
   if (!args.out.empty()) {
     std::ofstream out(args.out);
     if (!out) throw std::runtime_error("cannot write " + args.out);
-    session.writePlan(out);
+    std::ostringstream document;
+    session.writePlan(document);
+    out << withImprovement(document.str(), improvement, args, first_s);
     if (!out) throw std::runtime_error("failed writing " + args.out);
   }
   if (!args.quiet) {
@@ -85,6 +134,15 @@ void runFleet(const FleetArguments& args) {
     }
   }
   std::cout << plan.summary() << '\n';
+  char last[32] = "-";
+  if (improvement.improvements > 0) {
+    std::snprintf(last, sizeof(last), "%.3f s", first_s + improvement.last_improvement_s);
+  }
+  std::printf("improve: first sum of arrivals %.3f s (%zu failed, %.3f s), final %.3f s (%zu failed), "
+              "%zu improvements in %zu neighbourhoods, last at %s\n",
+              improvement.first_cost, improvement.first_failures, first_s, improvement.final_cost,
+              improvement.final_failures, improvement.improvements, improvement.iterations, last);
+  std::fflush(stdout);
   if (args.horizon_s || std::isfinite(session_options.horizon_s)) {
     std::cout << "session: planning window " << session_options.horizon_s << " s (to "
               << session.horizonEnd() << " s), rolled every " << session_options.rollPeriod()
@@ -121,6 +179,14 @@ void registerFleetCommands(CLI::App& app) {
                     "robots not yet planned do not block their starts (classic prioritized "
                     "planning, repaired when one fails)");
   command->add_flag("--quiet", args->quiet, "print the summary only");
+  command->add_option("--improve", args->improve_s,
+                      "seconds for the anytime improver after the first plan (within --time-limit; "
+                      "lowers the fleet's sum of arrivals, gives up the strict priority order); 0: "
+                      "the first plan only")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--seed", args->seed, "the improver's seed (same seed, same search)")
+      ->capture_default_str();
   command->add_option("--horizon", args->horizon_s,
                       "the fleet session's rolling-horizon window in seconds for events after the plan "
                       "(overrides the workshop's session.horizon_s; the plan itself is whole)")

@@ -1,5 +1,5 @@
 // `rail_planner mapf --map M.map --scen S.scen --agents K [--time-limit S]
-// [--out plan.json]`: MAPF compatibility mode (issue 3 item 5) on Moving AI
+// [--improve S] [--out plan.json]`: MAPF compatibility mode (issue 3 item 5) on Moving AI
 // benchmark files. Prints one summary line; exit code 0 when every agent has
 // a path, 3 when some have none (errors: 1, or 2 for unreadable files).
 //
@@ -9,6 +9,7 @@
 // at t_out + 1. A wait is a longer [t_in, t_out]. The last entry's t_out is
 // null: the agent stays at its goal. soc = Σ over agents of the timestep it
 // reaches its goal for good (the last entry's t_in); makespan = the largest.
+#include <cstdint>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -33,6 +34,8 @@ struct MapfArguments {
   double time_limit_s = 60.0;
   std::size_t restarts = 100;
   bool hold_starts = false;
+  double improve_s = 1.0;
+  std::uint64_t seed = 1;
   std::string out;
 };
 
@@ -69,6 +72,17 @@ nlohmann::ordered_json toJson(const planning::MapfResult& result, const MapfArgu
           {"sum_of_individual_shortest", result.sum_of_shortest},
           {"soc_ratio", result.socRatio()},
           {"attempts", result.attempts},
+          {"first_solution",
+           {{"soc", result.first_soc},
+            {"failures", result.first_failures},
+            {"runtime_s", result.first_runtime_s}}},
+          {"improvement",
+           {{"budget_s", args.improve_s},
+            {"iterations", result.improvement.iterations},
+            {"improvements", result.improvement.improvements},
+            {"last_improvement_s", result.improvement.last_improvement_s},
+            {"runtime_s", result.improvement.runtime_s},
+            {"seed", args.seed}}},
           {"time_convention", kTimeConvention},
           {"agents", std::move(agents)}};
 }
@@ -85,6 +99,8 @@ void runMapf(const MapfArguments& args) {
   options.max_restarts = args.restarts;
   options.unplanned_starts =
       args.hold_starts ? planning::UnplannedStarts::Held : planning::UnplannedStarts::Lazy;
+  options.improve_time_s = args.improve_s;
+  options.seed = args.seed;
   const planning::MapfResult result = planning::solveMapf(map, agents, options);
 
   if (!args.out.empty()) {
@@ -112,6 +128,17 @@ void runMapf(const MapfArguments& args) {
        << std::setprecision(3) << result.socRatio() << ", runtime: " << result.runtime_s
        << " s, attempts: " << result.attempts;
   std::cout << line.str() << '\n';
+  std::ostringstream improve;
+  improve << std::fixed << std::setprecision(3) << "improve: first soc " << result.first_soc << " ("
+          << result.first_failures << " failed, " << result.first_runtime_s << " s), final soc "
+          << result.soc << " (" << result.failures << " failed), " << result.improvement.improvements
+          << " improvements in " << result.improvement.iterations << " neighbourhoods, last at ";
+  if (result.improvement.improvements > 0) {
+    improve << result.first_runtime_s + result.improvement.last_improvement_s << " s";
+  } else {
+    improve << "-";
+  }
+  std::cout << improve.str() << '\n';
   exitCode() = result.solved ? 0 : 3;
 }
 
@@ -136,6 +163,13 @@ void registerMapfCommands(CLI::App& app) {
       ->capture_default_str();
   command->add_flag("--hold-starts", args->hold_starts,
                     "agents not yet planned block their start cells (the rail fleet's rule)");
+  command->add_option("--improve", args->improve_s,
+                      "seconds for the anytime improver after the first solution (within "
+                      "--time-limit); 0: the first solution only")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--seed", args->seed, "the improver's seed (same seed, same search)")
+      ->capture_default_str();
   command->add_option("--out", args->out, "write the solution as JSON (see the time convention)");
   command->callback([args]() { runMapf(*args); });
 }

@@ -102,6 +102,7 @@ MapfResult solveMapf(const track::MovingAiMap& map, const std::vector<track::Sce
         std::min(options.improve_time_s, options.time_limit_s - first_runtime_s);
     improver_options.interrupt_flag = options.interrupt_flag;
     improver_options.seed = options.seed;
+    improver_options.neighbourhood_size = options.neighbourhood_size;
     if (improver_options.time_limit_s > 0.0) {
       improvement = PlanImprover(planner.planner()).improve(requests, plan, improver_options);
     }

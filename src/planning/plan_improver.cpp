@@ -204,12 +204,14 @@ class Search {
   }
 
   // With the whole fleet as the neighbourhood an iteration is a restart in a
-  // random order; once every order of a small fleet was tried, stop.
+  // random order; once every order of a small fleet (or a thousand) was
+  // tried, more draws will not find anything new.
   bool wholeFleetExhausted() const {
-    if (size_ < requests_.size() || requests_.size() > 5) return false;
+    if (size_ < requests_.size()) return false;
+    constexpr std::size_t kEnough = 1000;
     std::size_t orders = 1;
-    for (std::size_t n = 2; n <= requests_.size(); ++n) orders *= n;
-    return tried_orders_.size() >= orders;
+    for (std::size_t n = 2; n <= requests_.size() && orders < kEnough; ++n) orders *= n;
+    return tried_orders_.size() >= std::min(orders, kEnough);
   }
 
   NeighbourhoodKind drawKind() {

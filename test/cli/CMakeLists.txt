@@ -81,6 +81,26 @@ if(TARGET rail_planner_cli)
   rail_planner_cli_test(plan_session_from_file
     "plan|--config|${out}/session_workshop.yaml|--scenario|${PROJECT_SOURCE_DIR}/config/scenarios/fault.yaml|--late-tolerance|2.5|--out|${out}/plan_session" 0
     "-DEXPECT_STDOUT=validator on the final plan: conflict-free.*\nrolling horizon: 40.0 s, rolled [1-9][0-9]* times every 20.0 s\nsession: late tolerance 2.5 s, ahead tolerance 2 s, call deadline 30 s\n")
+  # --improve: the anytime improver after the first solution (issue 13), on a
+  # small grid of the test data (the shared maps are not needed).
+  set(grid ${data}/grid10.map)
+  set(grid_scen ${data}/grid10.scen)
+  rail_planner_cli_test(mapf_improve "mapf|--map|${grid}|--scen|${grid_scen}|--agents|30|--improve|0.5|--out|${out}/mapf_improve.json" 0
+    "-DEXPECT_STDOUT=^solved: yes, agents: 30 \\(0 failed\\).*\nimprove: first soc [0-9]+ \\(0 failed, [0-9.]+ s\\), final soc [0-9]+ \\(0 failed\\), [1-9][0-9]* improvements in [1-9][0-9]* neighbourhoods, last at [0-9.]+ s"
+    "-DOUT_FILE=${out}/mapf_improve.json"
+    "-DEXPECT_FILE=\"first_solution\": {\"soc\":[0-9]+,\"failures\":0,\"runtime_s\":[0-9.e-]+},\n  \"improvement\": {\"budget_s\":0.5,\"iterations\":[1-9][0-9]*,\"improvements\":[1-9]")
+  rail_planner_cli_test(mapf_improve_off "mapf|--map|${grid}|--scen|${grid_scen}|--agents|30|--improve|0" 0
+    "-DEXPECT_STDOUT=\nimprove: first soc [0-9]+ \\(0 failed, [0-9.]+ s\\), final soc [0-9]+ \\(0 failed\\), 0 improvements in 0 neighbourhoods, last at -")
+  rail_planner_cli_test(mapf_improve_negative "mapf|--map|${grid}|--scen|${grid_scen}|--agents|30|--improve|-1" 105
+    "-DEXPECT_STDERR=--improve")
+  rail_planner_cli_test(fleet_improve "fleet|--config|${demo}|--requests|${requests}|--quiet|--improve|0.5|--out|${out}/fleet_improve.json" 0
+    "-DEXPECT_STDOUT=^6/6 planned.*\nimprove: first sum of arrivals [0-9.]+ s \\(0 failed, [0-9.]+ s\\), final [0-9.]+ s \\(0 failed\\), [0-9]+ improvements in [1-9][0-9]* neighbourhoods"
+    "-DOUT_FILE=${out}/fleet_improve.json"
+    "-DEXPECT_FILE=\"robots\": \\[.*\"first_solution\": {\"sum_of_arrivals\":[0-9.]+,\"failures\":0,.*\"improvement\": {\"budget_s\":0.5,")
+  set_tests_properties(cli.fleet_improve PROPERTIES FIXTURES_SETUP fleet_improve_plan)
+  rail_planner_cli_test(fleet_improve_validates "validate|--config|${demo}|${out}/fleet_improve.json" 0
+    "-DEXPECT_STDOUT=fleet_improve.json: conflict-free: 6 robots")
+  set_tests_properties(cli.fleet_improve_validates PROPERTIES FIXTURES_REQUIRED fleet_improve_plan)
 
   # plan on a rolling horizon: rolled, still conflict-free.
   rail_planner_cli_test(plan_horizon "plan|--config|${demo}|--scenario|fault|--horizon|30|--out|${out}/plan_fault_horizon" 0

@@ -69,6 +69,7 @@ struct MapfOptions {
   /// 0 returns the first solution.
   double improve_time_s = 0.0;
   std::uint64_t seed = 1;  ///< the improver's (and the restarts') seed
+  std::size_t neighbourhood_size = 8;  ///< agents the improver re-plans together
 };
 
 /// One agent of a MAPF solution.
