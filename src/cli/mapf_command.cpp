@@ -35,6 +35,7 @@ struct MapfArguments {
   std::size_t restarts = 100;
   bool hold_starts = false;
   double improve_s = 1.0;
+  std::string order = "shortest_first";
   std::uint64_t seed = 1;
   std::string out;
 };
@@ -73,7 +74,8 @@ nlohmann::ordered_json toJson(const planning::MapfResult& result, const MapfArgu
           {"soc_ratio", result.socRatio()},
           {"attempts", result.attempts},
           {"first_solution",
-           {{"soc", result.first_soc},
+           {{"order", args.order},
+            {"soc", result.first_soc},
             {"failures", result.first_failures},
             {"runtime_s", result.first_runtime_s}}},
           {"improvement",
@@ -100,6 +102,7 @@ void runMapf(const MapfArguments& args) {
   options.unplanned_starts =
       args.hold_starts ? planning::UnplannedStarts::Held : planning::UnplannedStarts::Lazy;
   options.improve_time_s = args.improve_s;
+  options.order_rule = *planning::parseOrderRule(args.order);  // checked by the option
   options.seed = args.seed;
   const planning::MapfResult result = planning::solveMapf(map, agents, options);
 
@@ -168,6 +171,12 @@ void registerMapfCommands(CLI::App& app) {
                       "--time-limit); 0: the first solution only")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  command->add_option("--order", args->order,
+                      "the first solution's planning order: shortest_first (short trips park before "
+                      "long ones pass), blocking (starts on others' routes first, goals on them last), "
+                      "longest_first, robot_id (scenario order)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"shortest_first", "blocking", "longest_first", "robot_id"}));
   command->add_option("--seed", args->seed, "the improver's seed (same seed, same search)")
       ->capture_default_str();
   command->add_option("--out", args->out, "write the solution as JSON (see the time convention)");

@@ -6,4 +6,5 @@ target_sources(rail_planner_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/fleet_planner.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/mapf_mode.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/plan_improver.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/priority_order.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/request_loader.cpp)

@@ -299,12 +299,7 @@ FleetPlan FleetPlanner::plan(const std::vector<Request>& requests,
     epoch = std::min(epoch, request.release_time);
   }
 
-  std::vector<std::size_t> order(requests.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    if (requests[a].priority != requests[b].priority) return requests[a].priority < requests[b].priority;
-    return requests[a].robot < requests[b].robot;
-  });
+  const std::vector<std::size_t> order = priorityOrder(planner_, requests, options.order_rule);
 
   const double limit = std::isfinite(options.time_limit_s) ? std::max(0.0, options.time_limit_s) : 1e9;
   const auto deadline = started + std::chrono::duration_cast<Clock::duration>(

@@ -393,6 +393,7 @@ class Search {
       table_.reserve(robot.itinerary);
       new_cost += robot.itinerary.arrival;
     }
+    if (!complete) ++stats_->incomplete;
     if (!complete || (old_failures == 0 && new_cost >= old_cost - kCostEpsilon)) {
       restore(old);
       return 0.0;

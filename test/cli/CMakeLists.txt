@@ -88,11 +88,13 @@ if(TARGET rail_planner_cli)
   rail_planner_cli_test(mapf_improve "mapf|--map|${grid}|--scen|${grid_scen}|--agents|30|--improve|0.5|--out|${out}/mapf_improve.json" 0
     "-DEXPECT_STDOUT=^solved: yes, agents: 30 \\(0 failed\\).*\nimprove: first soc [0-9]+ \\(0 failed, [0-9.]+ s\\), final soc [0-9]+ \\(0 failed\\), [1-9][0-9]* improvements in [1-9][0-9]* neighbourhoods, last at [0-9.]+ s"
     "-DOUT_FILE=${out}/mapf_improve.json"
-    "-DEXPECT_FILE=\"first_solution\": {\"soc\":[0-9]+,\"failures\":0,\"runtime_s\":[0-9.e-]+},\n  \"improvement\": {\"budget_s\":0.5,\"iterations\":[1-9][0-9]*,\"improvements\":[1-9]")
+    "-DEXPECT_FILE=\"first_solution\": {\"order\":\"shortest_first\",\"soc\":[0-9]+,\"failures\":0,\"runtime_s\":[0-9.e-]+},\n  \"improvement\": {\"budget_s\":0.5,\"iterations\":[1-9][0-9]*,\"improvements\":[1-9]")
   rail_planner_cli_test(mapf_improve_off "mapf|--map|${grid}|--scen|${grid_scen}|--agents|30|--improve|0" 0
     "-DEXPECT_STDOUT=\nimprove: first soc [0-9]+ \\(0 failed, [0-9.]+ s\\), final soc [0-9]+ \\(0 failed\\), 0 improvements in 0 neighbourhoods, last at -")
   rail_planner_cli_test(mapf_improve_negative "mapf|--map|${grid}|--scen|${grid_scen}|--agents|30|--improve|-1" 105
     "-DEXPECT_STDERR=--improve")
+  rail_planner_cli_test(mapf_bad_order "mapf|--map|${grid}|--scen|${grid_scen}|--agents|30|--order|tallest_first" 105
+    "-DEXPECT_STDERR=--order: tallest_first not in")
   rail_planner_cli_test(fleet_improve "fleet|--config|${demo}|--requests|${requests}|--quiet|--improve|0.5|--out|${out}/fleet_improve.json" 0
     "-DEXPECT_STDOUT=^6/6 planned.*\nimprove: first sum of arrivals [0-9.]+ s \\(0 failed, [0-9.]+ s\\), final [0-9.]+ s \\(0 failed\\), [0-9]+ improvements in [1-9][0-9]* neighbourhoods"
     "-DOUT_FILE=${out}/fleet_improve.json"

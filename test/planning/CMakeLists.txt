@@ -3,4 +3,5 @@ rail_planner_add_test(planning_test SOURCES
   fleet_planner_test.cpp
   mapf_mode_test.cpp
   plan_improver_test.cpp
+  priority_order_test.cpp
   request_loader_test.cpp)

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "rail_planner/common/types.hpp"
+#include "rail_planner/planning/priority_order.hpp"
 #include "rail_planner/planning/request.hpp"
 #include "rail_planner/planning/time_window_planner.hpp"
 #include "rail_planner/reservation/reservation_table.hpp"
@@ -46,6 +47,8 @@ struct FleetOptions {
   bool retry_failed_last = true;
   std::uint64_t seed = 1;  ///< for the shuffles of repeated restarts
   UnplannedStarts unplanned_starts = UnplannedStarts::Held;
+  /// The order within a priority (priorityOrder()); robot id by default.
+  OrderRule order_rule = OrderRule::RobotId;
 };
 
 /// One robot's part of a fleet plan.
@@ -93,7 +96,8 @@ struct FleetPlan {
 /**
  * Prioritized planning of a fleet with the TimeWindowPlanner.
  *
- * Order: ascending priority, ties by robot id. Before anyone is planned every
+ * Order: ascending priority, ties by FleetOptions::order_rule (robot id by
+ * default; see priorityOrder()). Before anyone is planned every
  * robot holds its start open-ended from the plan's epoch (the earliest
  * release time, or 0 if later), so a higher-priority robot never plans
  * through a robot that still stands there (UnplannedStarts::Held, the

@@ -70,6 +70,10 @@ struct MapfOptions {
   double improve_time_s = 0.0;
   std::uint64_t seed = 1;  ///< the improver's (and the restarts') seed
   std::size_t neighbourhood_size = 8;  ///< agents the improver re-plans together
+  /// The first solution's order (priorityOrder()): shortest first halves the
+  /// excess over the sum of shortest paths of the id order on the dev maps
+  /// (docs/plan_improver.md).
+  OrderRule order_rule = OrderRule::ShortestFirst;
 };
 
 /// One agent of a MAPF solution.
@@ -107,8 +111,9 @@ struct MapfResult {
 
 /**
  * Solves a MAPF instance with prioritized time-window planning in MAPF mode
- * (agents in scenario order, all of one priority, with the FleetPlanner's
- * failure policy and restarts).
+ * (agents all of one priority, ordered by MapfOptions::order_rule with ties
+ * in scenario order, with the FleetPlanner's failure policy and restarts),
+ * then, for MapfOptions::improve_time_s, the PlanImprover.
  *
  * @param map the grid (its track; cell_m = 1 is usual)
  * @param agents the scenario's agents

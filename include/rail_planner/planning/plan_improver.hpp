@@ -61,6 +61,7 @@ struct ImprovementStats {
   common::Time final_cost = 0.0;
   std::size_t iterations = 0;      ///< neighbourhoods re-planned
   std::size_t improvements = 0;    ///< neighbourhoods kept
+  std::size_t incomplete = 0;      ///< neighbourhoods dropped because a robot found no route
   double last_improvement_s = 0.0; ///< since the call, when the last kept one was found (0: none)
   double runtime_s = 0.0;
   bool interrupted = false;        ///< the interrupt flag stopped it
