@@ -156,7 +156,8 @@ class Search {
     return request;
   }
 
-  TimeWindowPlanner::Result planAgainst(std::size_t i, const reservation::ReservationTable& table) {
+  TimeWindowPlanner::Result planAgainst(std::size_t i, const reservation::ReservationTable& table,
+                                        Time deadline = kInfiniteTime) {
     TimeWindowPlanner::Options plan_options;
     plan_options.time_limit_s = std::chrono::duration<double>(deadline_ - Clock::now()).count();
     plan_options.interrupt_flag = options_.interrupt_flag;
@@ -166,7 +167,9 @@ class Search {
       timeout.status = PlanStatus::Timeout;
       return timeout;
     }
-    return planner_.plan(requestOf(i), table, plan_options);
+    Request request = requestOf(i);
+    request.deadline = std::min(request.deadline, deadline);
+    return planner_.plan(request, table, plan_options);
   }
 
   // Each robot alone on the free track: the bound its delay is measured from
@@ -377,12 +380,27 @@ class Search {
     }
     std::shuffle(neighbourhood.begin(), neighbourhood.end(), random_);
     if (neighbourhood.size() == requests_.size()) tried_orders_.insert(hashOrder(neighbourhood));
+    // Without failures to mend, the new routes must beat the old cost: each
+    // robot gets a deadline that leaves the others behind it their solo
+    // times, so the searches that cannot pay off end early (the planner
+    // prunes by it).
+    double rest = 0.0;
+    for (const std::size_t i : neighbourhood) rest += solo_[i].empty() ? 0.0 : solo_[i].arrival;
     double new_cost = 0.0;
     bool complete = true;
     for (const std::size_t i : neighbourhood) {
-      TimeWindowPlanner::Result result = planAgainst(i, table_);
+      rest -= solo_[i].empty() ? 0.0 : solo_[i].arrival;
+      Time deadline = kInfiniteTime;
+      if (old_failures == 0) deadline = old_cost - 2.0 * kCostEpsilon - new_cost - rest;
+      TimeWindowPlanner::Result result = planAgainst(i, table_, deadline);
+      if (result.status == PlanStatus::WindowInfeasible && old_failures == 0) {
+        complete = false;  // cannot beat the old cost (or no route at all)
+        ++stats_->cut;
+        break;
+      }
       if (!result) {
         complete = false;
+        ++stats_->incomplete;
         break;
       }
       RobotPlan& robot = plan_.robots[i];
@@ -393,7 +411,6 @@ class Search {
       table_.reserve(robot.itinerary);
       new_cost += robot.itinerary.arrival;
     }
-    if (!complete) ++stats_->incomplete;
     if (!complete || (old_failures == 0 && new_cost >= old_cost - kCostEpsilon)) {
       restore(old);
       return 0.0;

@@ -177,7 +177,7 @@ TEST(PlanImproverTest, RandomGridsImprovedPlansAreValidAndNeverCostlier) {
     EXPECT_DOUBLE_EQ(stats.final_cost, plan.sum_of_arrivals);
     EXPECT_EQ(stats.final_failures, plan.failures);
     EXPECT_LE(stats.iterations, options.max_iterations);
-    EXPECT_LE(stats.improvements, stats.iterations);
+    EXPECT_LE(stats.improvements + stats.cut + stats.incomplete, stats.iterations);
     std::size_t tried = 0;
     for (const std::size_t n : stats.tried) tried += n;
     EXPECT_EQ(tried, stats.iterations);

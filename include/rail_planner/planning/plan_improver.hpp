@@ -62,6 +62,7 @@ struct ImprovementStats {
   std::size_t iterations = 0;      ///< neighbourhoods re-planned
   std::size_t improvements = 0;    ///< neighbourhoods kept
   std::size_t incomplete = 0;      ///< neighbourhoods dropped because a robot found no route
+  std::size_t cut = 0;             ///< neighbourhoods dropped early: they could not beat the old cost
   double last_improvement_s = 0.0; ///< since the call, when the last kept one was found (0: none)
   double runtime_s = 0.0;
   bool interrupted = false;        ///< the interrupt flag stopped it

@@ -1,0 +1,1 @@
+rail_planner_add_bench(plan_improver_bench SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/plan_improver_bench.cpp)

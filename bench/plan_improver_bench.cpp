@@ -1,0 +1,140 @@
+// Plan quality against time (issue 13): MAPF mode on the shared Moving AI
+// maps, first k agents of -random-1.scen (rail_ring: its -k30 scenario), at
+// improvement budgets 0, 1 and 5 s. Per run: the first solution's soc / Σ
+// shortest and time, the final soc / Σ shortest, the improvements and when the
+// last came, the wall time including loading, and the validator's verdict.
+//
+//   plan_improver_bench [--data DIR] [--budgets 0,1,5] [--seed N] [--only NAME] [--size N]
+//                       [--order robot_id|longest_first|blocking]
+//                       [--verbose]
+//
+// --verbose adds the neighbourhood kinds' kept / tried counts and final weights.
+//
+// DIR defaults to ../shared/data beside the checkout; instances whose files
+// are absent are reported as skipped.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "rail_planner/planning/mapf_mode.hpp"
+#include "rail_planner/track/moving_ai_loader.hpp"
+#include "rail_planner/validation/validator.hpp"
+
+namespace {
+
+using namespace rail_planner;
+using Clock = std::chrono::steady_clock;
+
+struct Instance {
+  const char* name;
+  const char* map;
+  const char* scen;
+  std::size_t agents;
+};
+
+const Instance kInstances[] = {
+    {"warehouse-200", "mapf/dev/warehouse-10-20-10-2-1.map", "mapf/dev/warehouse-10-20-10-2-1-random-1.scen", 200},
+    {"warehouse-400", "mapf/dev/warehouse-10-20-10-2-1.map", "mapf/dev/warehouse-10-20-10-2-1-random-1.scen", 400},
+    {"random-32-32-10-200", "mapf/dev/random-32-32-10.map", "mapf/dev/random-32-32-10-random-1.scen", 200},
+    {"den520d-300", "mapf/dev/den520d.map", "mapf/dev/den520d-random-1.scen", 300},
+    {"rail_ring-30", "mapf/synthetic/rail_ring.map", "mapf/synthetic/rail_ring-k30.scen", 30},
+};
+
+std::vector<double> parseBudgets(const std::string& text) {
+  std::vector<double> budgets;
+  std::stringstream stream(text);
+  for (std::string item; std::getline(stream, item, ',');) budgets.push_back(std::stod(item));
+  return budgets;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string data = SHARED_DATA_DIR;
+  std::vector<double> budgets{0.0, 1.0, 5.0};
+  std::uint64_t seed = 1;
+  std::string only;
+  bool verbose = false;
+  std::size_t size = 8;
+  planning::OrderRule order = planning::MapfOptions{}.order_rule;
+  for (int i = 1; i < argc; i += 2) {
+    const std::string flag = argv[i];
+    if (flag == "--verbose") {
+      verbose = true;
+      --i;
+    } else if (i + 1 >= argc) {
+      std::fprintf(stderr, "%s needs a value\n", argv[i]);
+      return 1;
+    } else if (flag == "--data") {
+      data = argv[i + 1];
+    } else if (flag == "--budgets") {
+      budgets = parseBudgets(argv[i + 1]);
+    } else if (flag == "--seed") {
+      seed = std::stoull(argv[i + 1]);
+    } else if (flag == "--order") {
+      const auto parsed = planning::parseOrderRule(argv[i + 1]);
+      if (!parsed) {
+        std::fprintf(stderr, "unknown order rule %s\n", argv[i + 1]);
+        return 1;
+      }
+      order = *parsed;
+    } else if (flag == "--size") {
+      size = std::stoul(argv[i + 1]);
+    } else if (flag == "--only") {
+      only = argv[i + 1];
+    } else {
+      std::fprintf(stderr, "unknown argument %s\n", argv[i]);
+      return 1;
+    }
+  }
+  std::printf("%-20s %6s %8s %8s %8s %8s %6s %8s %9s %s\n", "instance", "budget", "first", "first_s",
+              "final", "wall_s", "impr", "last_s", "failures", "validator");
+  for (const Instance& instance : kInstances) {
+    if (!only.empty() && only != instance.name) continue;
+    const std::string map_path = data + "/" + instance.map;
+    const std::string scen_path = data + "/" + instance.scen;
+    if (!std::filesystem::exists(map_path) || !std::filesystem::exists(scen_path)) {
+      std::printf("%-20s skipped: %s or %s is absent\n", instance.name, map_path.c_str(), scen_path.c_str());
+      continue;
+    }
+    for (const double budget : budgets) {
+      const auto started = Clock::now();
+      const track::MovingAiMap map = track::loadMovingAiMap(map_path, 1.0);
+      const auto agents = track::loadMovingAiScenario(scen_path, instance.agents);
+      planning::MapfOptions options;
+      options.improve_time_s = budget;
+      options.seed = seed;
+      options.neighbourhood_size = size;
+      options.order_rule = order;
+      const planning::MapfResult result = planning::solveMapf(map, agents, options);
+      const double wall = std::chrono::duration<double>(Clock::now() - started).count();
+      const double load = wall - result.runtime_s;
+      const auto report = validation::validate(map.track, planning::mapfKinematics(), result.itineraries,
+                                               {}, validation::ValidatorOptions::mapf());
+      const double shortest = static_cast<double>(std::max<std::int64_t>(1, result.sum_of_shortest));
+      std::printf("%-20s %6.1f %8.3f %8.3f %8.3f %8.3f %6zu %8.3f %4zu->%-4zu %s\n", instance.name, budget,
+                  static_cast<double>(result.first_soc) / shortest, load + result.first_runtime_s,
+                  result.socRatio(), wall, result.improvement.improvements,
+                  result.improvement.improvements > 0
+                      ? load + result.first_runtime_s + result.improvement.last_improvement_s
+                      : 0.0,
+                  result.first_failures, result.failures, report.ok() ? "ok" : report.summary().c_str());
+      if (verbose) {
+        const auto& stats = result.improvement;
+        std::printf("  %zu neighbourhoods (%zu cut, %zu incomplete):", stats.iterations, stats.cut,
+                    stats.incomplete);
+        for (std::size_t k = 0; k < planning::kNeighbourhoodKindCount; ++k) {
+          std::printf(" %s %zu/%zu (w %.3f)", planning::toString(static_cast<planning::NeighbourhoodKind>(k)),
+                      stats.improved[k], stats.tried[k], stats.weights[k]);
+        }
+        std::printf("\n");
+      }
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
