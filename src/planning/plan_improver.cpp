@@ -120,7 +120,7 @@ class Search {
       }
       weights_[k] = (1.0 - options_.reaction) * weights_[k] +
                     options_.reaction * gain / static_cast<double>(neighbourhood.size());
-      weights_[k] = std::max(weights_[k], 1e-3);  // every kind stays drawable
+      weights_[k] = std::max(weights_[k], 1e-9);  // every kind stays drawable
       if (options_.progress != nullptr) options_.progress->fetch_add(1);
     }
     finish();
