@@ -15,6 +15,7 @@
 #include "rail_planner/planning/fleet_planner.hpp"
 #include "rail_planner/planning/mapf_mode.hpp"
 #include "rail_planner/track/moving_ai_loader.hpp"
+#include "test_helpers.hpp"
 
 namespace rail_planner::planning {
 namespace {
@@ -404,6 +405,63 @@ TEST(PlanImproverTest, SolveMapfReportsTheFirstAndTheImprovedSolution) {
   EXPECT_EQ(first.improvement.iterations, 0u);
   EXPECT_EQ(first.first_soc, first.soc);
   EXPECT_EQ(first.first_soc, result.first_soc);  // the same first solution either way
+}
+
+// The toys of ../shared/data/mapf/toy/normalized with no solution, and the
+// single-lane ring: a status for every agent, not a long search; the ring is
+// solved and improved.
+TEST(PlanImproverTest, SharedToysEndWithAStatusAndTheRingIsImproved) {
+  for (const std::string name : {"tunnel", "tree", "loop-chain", "connector"}) {
+    RAIL_PLANNER_REQUIRE_SHARED(map_path, "mapf/toy/normalized/" + name + ".map");
+    RAIL_PLANNER_REQUIRE_SHARED(scen_path, "mapf/toy/normalized/" + name + ".scen");
+    const auto map = track::loadMovingAiMap(map_path, 1.0);
+    const auto agents = track::loadMovingAiScenario(scen_path, 100);
+    MapfOptions options;
+    options.improve_time_s = 60.0;  // it ends by itself long before
+    const MapfResult result = solveMapf(map, agents, options);
+    SCOPED_TRACE(name + ": " + result.improvement.summary());
+    EXPECT_FALSE(result.solved);
+    EXPECT_GT(result.failures, 0u);
+    EXPECT_LE(result.failures, result.first_failures);
+    EXPECT_GT(result.improvement.iterations, 0u);
+    EXPECT_FALSE(result.improvement.interrupted);
+    for (const MapfAgentResult& agent : result.agents) {
+      if (agent.status == PlanStatus::Success) continue;
+      EXPECT_EQ(agent.path.size(), 1u);  // stands at its start, with the planner's reason
+      EXPECT_EQ(agent.path.front().cell, agent.start);
+    }
+    expectConflictFree(map.track, mapfKinematics(), result.itineraries, {},
+                       validation::ValidatorOptions::mapf());
+  }
+  RAIL_PLANNER_REQUIRE_SHARED(ring_map, "mapf/synthetic/rail_ring.map");
+  RAIL_PLANNER_REQUIRE_SHARED(ring_scen, "mapf/synthetic/rail_ring-k30.scen");
+  const auto map = track::loadMovingAiMap(ring_map, 1.0);
+  const auto agents = track::loadMovingAiScenario(ring_scen, 30);
+  // A fixed amount of search, the same on every run (no time involved).
+  FleetPlanner planner(TimeWindowPlanner::Configuration(map.track, mapfKinematics()));
+  std::vector<Request> requests;
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    Request request;
+    request.robot = static_cast<common::RobotId>(i);
+    request.start = *map.stationAt(agents[i].start.x, agents[i].start.y);
+    request.goal = *map.stationAt(agents[i].goal.x, agents[i].goal.y);
+    requests.push_back(request);
+  }
+  FleetOptions fleet_options;
+  fleet_options.unplanned_starts = UnplannedStarts::Lazy;
+  fleet_options.max_restarts = 100;
+  fleet_options.order_rule = OrderRule::ShortestFirst;
+  FleetPlan plan = planner.plan(requests, fleet_options);
+  ASSERT_TRUE(plan.complete());
+  ImproverOptions improver_options;
+  improver_options.time_limit_s = 600.0;
+  improver_options.max_iterations = 500;
+  const ImprovementStats stats = PlanImprover(planner.planner()).improve(requests, plan, improver_options);
+  EXPECT_TRUE(plan.complete());
+  EXPECT_LT(stats.final_cost, stats.first_cost);  // a single lane leaves PP much to gain
+  expectConflictFree(map.track, mapfKinematics(), plan.itineraries(), {},
+                     validation::ValidatorOptions::mapf());
+  EXPECT_EQ(mapfConflicts(map, plan), 0u);
 }
 
 }  // namespace
