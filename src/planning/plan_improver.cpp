@@ -206,9 +206,9 @@ class Search {
     return total;
   }
 
-  // With the whole fleet as the neighbourhood an iteration is a restart in a
-  // random order; once every order of a small fleet (or a thousand) was
-  // tried, more draws will not find anything new.
+  // With the whole fleet as the neighbourhood an iteration is a restart in
+  // the next order (its result depends on the order alone); once every order
+  // of a small fleet (or a thousand) was tried, nothing new is left.
   bool wholeFleetExhausted() const {
     if (size_ < requests_.size()) return false;
     constexpr std::size_t kEnough = 1000;
@@ -229,6 +229,18 @@ class Search {
   }
 
   void collect(NeighbourhoodKind kind, std::vector<std::size_t>& out) {
+    if (size_ >= requests_.size()) {
+      // The whole fleet: each kind would take everyone; the next order of all.
+      if (whole_order_.empty()) {
+        whole_order_.resize(requests_.size());
+        std::iota(whole_order_.begin(), whole_order_.end(), 0);
+        std::shuffle(whole_order_.begin(), whole_order_.end(), random_);
+      } else {
+        std::next_permutation(whole_order_.begin(), whole_order_.end());
+      }
+      out = whole_order_;
+      return;
+    }
     in_neighbourhood_.assign(requests_.size(), 0);
     if (kind == NeighbourhoodKind::DelayedPath) collectDelayed(out);
     if (kind == NeighbourhoodKind::Intersection) collectIntersection(out);
@@ -378,8 +390,11 @@ class Search {
       }
       table_.release(requests_[i].robot);
     }
-    std::shuffle(neighbourhood.begin(), neighbourhood.end(), random_);
-    if (neighbourhood.size() == requests_.size()) tried_orders_.insert(hashOrder(neighbourhood));
+    if (neighbourhood.size() == requests_.size()) {
+      tried_orders_.insert(hashOrder(neighbourhood));  // planned in the order collect() gave
+    } else {
+      std::shuffle(neighbourhood.begin(), neighbourhood.end(), random_);
+    }
     // Without failures to mend, the new routes must beat the old cost: each
     // robot gets a deadline that leaves the others behind it their solo
     // times, so the searches that cannot pay off end early (the planner
@@ -448,6 +463,7 @@ class Search {
   std::vector<std::uint8_t> in_neighbourhood_;
   std::unordered_set<std::size_t> tabu_;
   std::unordered_set<std::uint64_t> tried_orders_;
+  std::vector<std::size_t> whole_order_;  // the order of the last whole-fleet neighbourhood
 };
 
 }  // namespace

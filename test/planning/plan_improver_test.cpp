@@ -359,7 +359,7 @@ TEST(PlanImproverTest, AnInfeasibleSwapEndsAfterEveryOrderWasTried) {
   ImproverOptions options;
   options.time_limit_s = 600.0;  // ends by itself
   const ImprovementStats stats = PlanImprover(planner.planner()).improve(requests, plan, options);
-  EXPECT_LE(stats.iterations, 10u);  // both orders (a few draws may repeat one)
+  EXPECT_EQ(stats.iterations, 2u);  // both orders, each once
   EXPECT_EQ(stats.improvements, 0u);
   EXPECT_EQ(plan.failures, 2u);
   expectConflictFree(map.track, kinematics, plan.itineraries(), {}, validation::ValidatorOptions::mapf());
