@@ -3,6 +3,10 @@
 // improvement budgets 0, 1 and 5 s. Per run: the first solution's soc / Σ
 // shortest and time, the final soc / Σ shortest, the improvements and when the
 // last came, the wall time including loading, and the validator's verdict.
+// Then the rail model: fleets on the fab layouts (load port to load port,
+// priorities 1-3, rail kinematics = the track::Kinematics defaults, as
+// planning_bench's BM_Fleet), Σ arrival over Σ solo arrival (each robot
+// alone on the empty track).
 //
 //   plan_improver_bench [--data DIR] [--budgets 0,1,5] [--seed N] [--only NAME] [--size N]
 //                       [--order robot_id|longest_first|blocking]
@@ -20,7 +24,13 @@
 #include <string>
 #include <vector>
 
+#include <algorithm>
+#include <numeric>
+#include <random>
+
+#include "rail_planner/planning/fleet_planner.hpp"
 #include "rail_planner/planning/mapf_mode.hpp"
+#include "rail_planner/planning/plan_improver.hpp"
 #include "rail_planner/track/moving_ai_loader.hpp"
 #include "rail_planner/validation/validator.hpp"
 
@@ -43,6 +53,69 @@ const Instance kInstances[] = {
     {"den520d-300", "mapf/dev/den520d.map", "mapf/dev/den520d-random-1.scen", 300},
     {"rail_ring-30", "mapf/synthetic/rail_ring.map", "mapf/synthetic/rail_ring-k30.scen", 30},
 };
+
+struct RailInstance {
+  const char* name;
+  const char* map;
+  std::size_t robots;
+};
+
+const RailInstance kRailInstances[] = {
+    {"fab_small-40", "fab/fab_small.map", 40},
+    {"fab20k-100", "fab/fab20k.map", 100},
+};
+
+// One rail fleet run: first plan (FleetPlanner defaults, Held starts, robot
+// id order within a priority), then the improver for `budget` seconds.
+void runRail(const RailInstance& instance, const std::string& path, double budget, std::uint64_t seed,
+             bool verbose) {
+  const auto started = Clock::now();
+  const track::MovingAiMap grid = track::loadMovingAiMap(path, 1.0);
+  const track::TrackMap& map = grid.track;
+  std::vector<common::StationIndex> ports;
+  for (common::StationIndex s = 0; s < map.stationCount(); ++s) {
+    if (map.neighbours(s).size() == 1) ports.push_back(s);
+  }
+  std::mt19937 random(7);
+  std::shuffle(ports.begin(), ports.end(), random);
+  std::vector<planning::Request> requests;
+  for (std::size_t i = 0; i < instance.robots && 2 * i + 1 < ports.size(); ++i) {
+    planning::Request r;
+    r.robot = static_cast<common::RobotId>(i + 1);
+    r.priority = 1 + static_cast<int>(i % 3);
+    r.start = ports[2 * i];
+    r.goal = ports[2 * i + 1];
+    requests.push_back(r);
+  }
+  const track::Kinematics kinematics{};
+  planning::FleetPlanner planner(planning::TimeWindowPlanner::Configuration(map, kinematics));
+  planning::FleetOptions options;
+  options.time_limit_s = 600.0;
+  planning::FleetPlan plan = planner.plan(requests, options);
+  const double first_s = std::chrono::duration<double>(Clock::now() - started).count();
+  planning::ImproverOptions improver_options;
+  improver_options.time_limit_s = budget;
+  improver_options.seed = seed;
+  planning::ImprovementStats stats;
+  stats.first_cost = stats.final_cost = plan.sum_of_arrivals;
+  stats.first_failures = stats.final_failures = plan.failures;
+  if (budget > 0.0) stats = planning::PlanImprover(planner.planner()).improve(requests, plan, improver_options);
+  const double wall = std::chrono::duration<double>(Clock::now() - started).count();
+  // The bound, untimed: each robot alone on the empty track.
+  const reservation::ReservationTable empty(map, kinematics);
+  double solo = 0.0;
+  for (std::size_t i = 0; i < requests.size(); ++i) {
+    const auto alone = planner.planner().plan(requests[i], empty);
+    if (alone && plan.robots[i].status == planning::PlanStatus::Success) solo += alone.itinerary.arrival;
+  }
+  const auto report = validation::validate(map, kinematics, plan.itineraries());
+  std::printf("%-20s %6.1f %8.3f %8.3f %8.3f %8.3f %6zu %8.3f %4zu->%-4zu %s\n", instance.name, budget,
+              stats.first_cost / solo, first_s, stats.final_cost / solo, wall, stats.improvements,
+              stats.improvements > 0 ? first_s + stats.last_improvement_s : 0.0, stats.first_failures,
+              stats.final_failures, report.ok() ? "ok" : report.summary().c_str());
+  if (verbose) std::printf("  %s\n", stats.summary().c_str());
+  std::fflush(stdout);
+}
 
 std::vector<double> parseBudgets(const std::string& text) {
   std::vector<double> budgets;
@@ -135,6 +208,15 @@ int main(int argc, char** argv) {
       }
       std::fflush(stdout);
     }
+  }
+  for (const RailInstance& instance : kRailInstances) {
+    if (!only.empty() && only != instance.name) continue;
+    const std::string path = data + "/" + instance.map;
+    if (!std::filesystem::exists(path)) {
+      std::printf("%-20s skipped: %s is absent\n", instance.name, path.c_str());
+      continue;
+    }
+    for (const double budget : budgets) runRail(instance, path, budget, seed, verbose);
   }
   return 0;
 }
