@@ -365,6 +365,22 @@ TEST(PlanImproverTest, AnInfeasibleSwapEndsAfterEveryOrderWasTried) {
   expectConflictFree(map.track, kinematics, plan.itineraries(), {}, validation::ValidatorOptions::mapf());
 }
 
+TEST(PlanImproverTest, NamesAndSummary) {
+  EXPECT_STREQ(toString(NeighbourhoodKind::DelayedPath), "delayed_path");
+  EXPECT_STREQ(toString(NeighbourhoodKind::Intersection), "intersection");
+  EXPECT_STREQ(toString(NeighbourhoodKind::Random), "random");
+  ImprovementStats stats;
+  stats.first_cost = 200.0;
+  stats.final_cost = 190.0;
+  stats.iterations = 40;
+  stats.improvements = 3;
+  stats.last_improvement_s = 0.25;
+  stats.runtime_s = 1.0;
+  EXPECT_EQ(stats.summary(),
+            "cost 200.000 -> 190.000 (-5.00 %), failures 0 -> 0, 3 of 40 neighbourhoods kept, "
+            "last at 0.250 s, 1.000 s");
+}
+
 TEST(PlanImproverTest, RejectsAPlanForOtherRequests) {
   const GridInstance instance = randomGrid(2, 8, 8, 0.1, 6);
   auto requests = mapfRequests(instance);

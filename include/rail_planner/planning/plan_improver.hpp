@@ -70,7 +70,8 @@ struct ImprovementStats {
   std::array<std::size_t, kNeighbourhoodKindCount> improved{};  ///< per NeighbourhoodKind
   std::array<double, kNeighbourhoodKindCount> weights{};        ///< the final ALNS weights
 
-  /// "cost 812.0 -> 790.0 (-2.7 %), 14 of 230 neighbourhoods kept, last at 0.41 s".
+  /// "cost 812.000 -> 790.000 (-2.71 %), failures 0 -> 0, 14 of 230 neighbourhoods kept,
+  /// last at 0.410 s, 1.002 s".
   std::string summary() const;
 };
 
