@@ -4,4 +4,6 @@ rail_planner_add_test(planning_test SOURCES
   mapf_mode_test.cpp
   request_loader_test.cpp
   config_space_solver_test.cpp
-  config_space_timing_test.cpp)
+  config_space_timing_test.cpp
+  plan_improver_test.cpp
+  priority_order_test.cpp)

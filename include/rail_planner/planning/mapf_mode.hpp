@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "rail_planner/planning/fleet_planner.hpp"
+#include "rail_planner/planning/plan_improver.hpp"
 #include "rail_planner/planning/time_window_planner.hpp"
 #include "rail_planner/timing/itinerary.hpp"
 #include "rail_planner/track/kinematics.hpp"
@@ -64,6 +65,15 @@ struct MapfOptions {
   /// Classic prioritized MAPF (Lazy) by default; Held keeps unplanned agents
   /// as obstacles at their starts, as the rail fleet does.
   UnplannedStarts unplanned_starts = UnplannedStarts::Lazy;
+  /// Seconds for PlanImprover after the first solution (within time_limit_s);
+  /// 0 returns the first solution.
+  double improve_time_s = 0.0;
+  std::uint64_t seed = 1;  ///< the improver's (and the restarts') seed
+  std::size_t neighbourhood_size = 8;  ///< agents the improver re-plans together
+  /// The first solution's order (priorityOrder()): shortest first halves the
+  /// excess over the sum of shortest paths of the id order on the dev maps
+  /// (docs/plan_improver.md).
+  OrderRule order_rule = OrderRule::ShortestFirst;
 };
 
 /// One agent of a MAPF solution.
@@ -88,6 +98,12 @@ struct MapfResult {
   std::size_t attempts = 0;
   std::vector<MapfAgentResult> agents;
   std::vector<timing::Itinerary> itineraries;  ///< one per agent, for validation::validate()
+  /// The first solution's soc, failures and time (before the improver; equal
+  /// to soc, failures and runtime_s when it did not run).
+  std::int64_t first_soc = 0;
+  std::size_t first_failures = 0;
+  double first_runtime_s = 0.0;
+  ImprovementStats improvement;  ///< what the improver did (iterations 0 when it did not run)
 
   /// soc / Σ individual shortest paths (1 when both are 0).
   double socRatio() const;
@@ -95,8 +111,9 @@ struct MapfResult {
 
 /**
  * Solves a MAPF instance with prioritized time-window planning in MAPF mode
- * (agents in scenario order, all of one priority, with the FleetPlanner's
- * failure policy and restarts).
+ * (agents all of one priority, ordered by MapfOptions::order_rule with ties
+ * in scenario order, with the FleetPlanner's failure policy and restarts),
+ * then, for MapfOptions::improve_time_s, the PlanImprover.
  *
  * @param map the grid (its track; cell_m = 1 is usual)
  * @param agents the scenario's agents
