@@ -8,7 +8,7 @@ ROOT=$(pwd)
 OUT=${OUT:-$ROOT/out/demo}
 CONFIG=${CONFIG:-$ROOT/config/workshop_demo.yaml}
 
-scripts/install_deps.sh
+scripts/install_deps.sh core
 
 cmake -S . -B build/demo -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DRAIL_PLANNER_BUILD_ROS=OFF -DRAIL_PLANNER_BUILD_LCM=OFF \

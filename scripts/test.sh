@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 ROOT=$(pwd)
 JOBS=${JOBS:-$(nproc)}
 
-scripts/install_deps.sh
+scripts/install_deps.sh all
 
 step() { printf '\n=== %s ===\n' "$*"; }
 
