@@ -14,6 +14,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "cli/commands.hpp"
@@ -104,7 +105,7 @@ std::string routeText(const track::TrackMap& map, const track::Kinematics& kinem
   return text;
 }
 
-void printPlanTable(std::ostream& out, const session::FleetSession& session,
+void printPlanTable(std::ostream& out, const session::FleetSession& session, const session::ScenarioRun& run,
                     const std::vector<timing::Itinerary>& plans,
                     const std::map<common::RobotId, std::string>& strategy) {
   const Coordinator& c = session.coordinator();
@@ -114,11 +115,12 @@ void printPlanTable(std::ostream& out, const session::FleetSession& session,
   for (std::size_t k = 0; k < plans.size(); ++k) {
     const auto& it = plans[k];
     if (it.empty()) continue;
-    const auto& request = c.request(it.robot);
+    // A robot removed by a later event is in the earlier tables with the request it had.
+    const auto& request = run.request(session, it.robot);
     auto found = strategy.find(it.robot);
     const bool earlier_piece = k + 1 < plans.size() && plans[k + 1].robot == it.robot;
     const bool parked = it.visits.back().t_out == common::kInfiniteTime && it.goal() == request.goal;
-    table.add({session::robotName(session, it.robot), "P" + std::to_string(request.priority),
+    table.add({session::robotName(session, run, it.robot), "P" + std::to_string(request.priority),
                std::to_string(map.station(request.start).id),
                std::to_string(map.station(request.goal).id),
                routeText(map, c.kinematics(), it.route()),
@@ -137,10 +139,12 @@ void printConflicts(std::ostream& out, const track::TrackMap& map,
   }
 }
 
-void printDecision(std::ostream& out, const session::FleetSession& session, const Decision& d) {
+void printDecision(std::ostream& out, const session::FleetSession& session, const session::ScenarioRun& run,
+                   const Decision& d) {
   const Coordinator& c = session.coordinator();
   const auto& map = c.map();
-  out << "  " << session::robotName(session, d.robot) << " (P" << c.request(d.robot).priority << "): " << d.why << '\n';
+  out << "  " << session::robotName(session, run, d.robot) << " (P" << run.request(session, d.robot).priority
+      << "): " << d.why << '\n';
   const auto cmp = coordination::compareStrategies(d);
   Table table({"adjusting policy", "path (turning points)", "travel_time_s", "distance_m", "waiting_s"});
   table.add({"initial planning", routeText(map, c.kinematics(), d.initial.route),
@@ -225,7 +229,7 @@ void runPlan(const PlanArgs& args) {
   if (!monitor.empty()) out << "session: " << monitor << '\n';
 
   out << "\nbefore coordination (each robot on its classic Dijkstra route, no regard to the others):\n";
-  printPlanTable(out, session, report.before, classic_label);
+  printPlanTable(out, session, run, report.before, classic_label);
   if (!report.conflicts_before.empty()) {
     const auto counts = timing::countByKind(report.conflicts_before);
     out << "  " << report.conflicts_before.size() << " conflicts (";
@@ -243,21 +247,34 @@ void runPlan(const PlanArgs& args) {
   std::map<common::RobotId, std::string> coordinated_label;
   for (const auto& [id, s] : report.strategy) coordinated_label[id] = coordination::toString(s);
   out << "\nafter coordination (priorities: the higher robot keeps its route; the lower one waits or replans):\n";
-  printPlanTable(out, session, run.coordinated, coordinated_label);
+  printPlanTable(out, session, run, run.coordinated, coordinated_label);
   out << "  conflicts: " << report.conflicts_after.size() << '\n';
 
   if (!report.decisions.empty()) {
     out << "\nstrategy comparison (the paper's Table 7), one per decision:\n";
-    for (const auto& d : report.decisions) printDecision(out, session, d);
+    for (const auto& d : report.decisions) printDecision(out, session, run, d);
   }
 
+  // The fleet as the events change it: an event's robots are those there
+  // before it and those it adds (a removed robot was there when it left).
+  std::set<common::RobotId> fleet;
+  for (const auto& it : run.coordinated) fleet.insert(it.robot);
   for (std::size_t e = 0; e < run.played.size(); ++e) {
     const EventResult& result = run.played[e].result.event;
+    std::set<common::RobotId> at_event = fleet;
+    for (const auto& change : result.changes) {
+      if (change.what == coordination::RobotChange::What::Added) {
+        at_event.insert(change.robot);
+        fleet.insert(change.robot);
+      } else if (change.what == coordination::RobotChange::What::Removed) {
+        fleet.erase(change.robot);
+      }
+    }
     out << "\nevent " << e + 1 << ": " << result.event << ": conflicts before "
         << result.conflicts_before.size() << ", after " << result.conflicts_after.size() << '\n';
     printConflicts(out, map, result.conflicts_before, args.list_conflicts);
     for (const auto& change : result.changes) {
-      out << "  " << session::robotName(session, change.robot) << ": " << coordination::toString(change.what);
+      out << "  " << session::robotName(session, run, change.robot) << ": " << coordination::toString(change.what);
       if (change.decision) out << " (" << coordination::toString(change.strategy) << ")";
       out << " - " << change.why;
       if (std::isfinite(change.arrival_before) || std::isfinite(change.arrival_after)) {
@@ -266,9 +283,9 @@ void runPlan(const PlanArgs& args) {
       out << '\n';
     }
     for (const auto& change : result.changes) {
-      if (change.decision) printDecision(out, session, *change.decision);
+      if (change.decision) printDecision(out, session, run, *change.decision);
     }
-    out << "  unchanged: " << coordinator.robots().size() - result.changes.size()
+    out << "  unchanged: " << at_event.size() - result.changes.size()
         << " robots keep their itineraries\n";
   }
   if (!run.played.empty()) {
@@ -280,7 +297,13 @@ void runPlan(const PlanArgs& args) {
                              : std::string(", ") + coordination::toString(coordinator.status(id)));
     }
     out << "\nfinal plan after the events:\n";
-    printPlanTable(out, session, run.final_plans, final_label);
+    printPlanTable(out, session, run, run.final_plans, final_label);
+    const auto ids = coordinator.robots();
+    std::string removed;
+    for (const auto& [id, request] : run.removed) {
+      if (!std::binary_search(ids.begin(), ids.end(), id)) removed += " " + session::robotName(session, run, id);
+    }
+    if (!removed.empty()) out << "  removed from the fleet:" << removed << '\n';
   }
 
   const auto written = session::writeScenarioFiles(session, scenario, run, out_dir);

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -43,27 +44,32 @@ std::vector<timing::Itinerary> joinPieces(const std::vector<timing::Itinerary>& 
   return joined;
 }
 
-std::string robotLabel(const FleetSession& session, common::RobotId id) {
-  return robotName(session, id) + " (P" + std::to_string(session.coordinator().request(id).priority) + ")";
+std::string robotLabel(const FleetSession& session, const ScenarioRun& run, common::RobotId id) {
+  return robotName(session, run, id) + " (P" + std::to_string(run.request(session, id).priority) + ")";
 }
 
-std::map<common::RobotId, std::size_t> colours(const FleetSession& session) {
+/// One colour per robot of the run, removed robots included, by ascending id.
+std::map<common::RobotId, std::size_t> colours(const FleetSession& session, const ScenarioRun& run) {
+  auto ids = session.coordinator().robots();
+  for (const auto& [id, request] : run.removed) ids.push_back(id);
+  std::sort(ids.begin(), ids.end());
   std::map<common::RobotId, std::size_t> colour_of;
-  for (const auto id : session.coordinator().robots()) colour_of.emplace(id, colour_of.size());
+  for (const auto id : ids) colour_of.emplace(id, colour_of.size());
   return colour_of;
 }
 
-io::TrackSvgOptions routeOverlays(const FleetSession& session, const std::vector<timing::Itinerary>& pieces,
-                                  const std::string& title, const std::vector<timing::Closure>& closures) {
+io::TrackSvgOptions routeOverlays(const FleetSession& session, const ScenarioRun& run,
+                                  const std::vector<timing::Itinerary>& pieces, const std::string& title,
+                                  const std::vector<timing::Closure>& closures) {
   const auto plans = joinPieces(pieces);
   io::TrackSvgOptions options;
   options.title = title;
-  const auto colour_of = colours(session);
+  const auto colour_of = colours(session, run);
   for (const auto& it : plans) {
     if (it.empty()) continue;
     io::RouteOverlay overlay;
     overlay.stations = it.route();
-    overlay.label = robotLabel(session, it.robot);
+    overlay.label = robotLabel(session, run, it.robot);
     overlay.colour = io::seriesColour(colour_of.count(it.robot) ? colour_of.at(it.robot) : 0);
     options.routes.push_back(overlay);
   }
@@ -75,13 +81,13 @@ io::TrackSvgOptions routeOverlays(const FleetSession& session, const std::vector
   return options;
 }
 
-io::SpaceTimeOptions spaceTimeOptions(const FleetSession& session, const std::vector<timing::Itinerary>& plans,
-                                      const std::string& title) {
+io::SpaceTimeOptions spaceTimeOptions(const FleetSession& session, const ScenarioRun& run,
+                                      const std::vector<timing::Itinerary>& plans, const std::string& title) {
   io::SpaceTimeOptions options;
   options.title = title;
-  const auto colour_of = colours(session);
+  const auto colour_of = colours(session, run);
   for (const auto& it : plans) {
-    options.labels.push_back(robotLabel(session, it.robot));
+    options.labels.push_back(robotLabel(session, run, it.robot));
     options.colours.push_back(io::seriesColour(colour_of.count(it.robot) ? colour_of.at(it.robot) : 0));
   }
   return options;
@@ -127,8 +133,23 @@ const PlayedEvent* ScenarioRun::refused() const {
   return nullptr;
 }
 
+const coordination::Request& ScenarioRun::request(const FleetSession& session, common::RobotId robot) const {
+  const auto ids = session.coordinator().robots();
+  if (std::binary_search(ids.begin(), ids.end(), robot)) return session.coordinator().request(robot);
+  const auto found = removed.find(robot);
+  if (found == removed.end()) {
+    throw std::invalid_argument("[ScenarioRun::request] unknown robot " + std::to_string(robot));
+  }
+  return found->second;
+}
+
 std::string robotName(const FleetSession& session, common::RobotId robot) {
   const auto& request = session.coordinator().request(robot);
+  return request.name.empty() ? "r" + std::to_string(robot) : request.name;
+}
+
+std::string robotName(const FleetSession& session, const ScenarioRun& run, common::RobotId robot) {
+  const auto& request = run.request(session, robot);
   return request.name.empty() ? "r" + std::to_string(robot) : request.name;
 }
 
@@ -191,10 +212,16 @@ ScenarioRun runScenario(FleetSession& session, const coordination::Scenario& sce
     p.event = event;
     p.index = e;
     const auto before = session.itineraries();
+    const auto known = c.robots();
+    std::optional<coordination::Request> leaving;
+    if (event.type == ScenarioEvent::Type::Remove && std::binary_search(known.begin(), known.end(), event.robot)) {
+      leaving = c.request(event.robot);
+    }
     p.result = applyScenarioEvent(session, scenario, event);
     // The picture of the moment: everyone as before, the event's robot as it now is.
     const auto ids = c.robots();
     const bool exists = std::binary_search(ids.begin(), ids.end(), event.robot);
+    if (leaving && !exists) run.removed[event.robot] = *leaving;
     for (const auto& it : before) {
       const bool own = it.robot == event.robot;
       if (own && (event.type == ScenarioEvent::Type::Remove || !exists)) continue;
@@ -235,11 +262,11 @@ std::vector<std::string> writeScenarioFiles(const FleetSession& session, const c
   std::vector<timing::Closure> closed = c.closures();
   for (const auto& p : run.played) closed.insert(closed.end(), p.closures.begin(), p.closures.end());
   save((fs::path(out_dir) / "routes_before.svg").string(),
-       io::renderTrackSvg(map, routeOverlays(session, run.report.before,
+       io::renderTrackSvg(map, routeOverlays(session, run, run.report.before,
                                              what + "classic Dijkstra routes (before)", {})),
        written);
   save((fs::path(out_dir) / "routes_after.svg").string(),
-       io::renderTrackSvg(map, routeOverlays(session, run.final_plans,
+       io::renderTrackSvg(map, routeOverlays(session, run, run.final_plans,
                                              what + "coordinated routes (after)" +
                                                  (closed.empty() ? "" : "; black: track closed by a fault"),
                                              closed)),
@@ -248,7 +275,7 @@ std::vector<std::string> writeScenarioFiles(const FleetSession& session, const c
   const auto before_conflicts = detector.detect(run.report.before);
   save((fs::path(out_dir) / "spacetime_before.svg").string(),
        io::renderSpaceTimeSvg(map, kin, run.report.before, before_conflicts,
-                              spaceTimeOptions(session, run.report.before,
+                              spaceTimeOptions(session, run, run.report.before,
                                                what + "space-time, before coordination (" +
                                                    std::to_string(before_conflicts.size()) + " conflicts)")),
        written);
@@ -256,7 +283,7 @@ std::vector<std::string> writeScenarioFiles(const FleetSession& session, const c
   const auto final_joined = joinPieces(run.final_plans);
   const auto joined_conflicts = detector.detect(final_joined, c.closures());
   io::SpaceTimeOptions after_options = spaceTimeOptions(
-      session, final_joined,
+      session, run, final_joined,
       what + "space-time, after coordination (" + std::to_string(run.conflicts_after.size()) + " conflicts)");
   for (const auto& p : run.played) {
     for (std::size_t k = 0; k < final_joined.size(); ++k) {
@@ -272,7 +299,7 @@ std::vector<std::string> writeScenarioFiles(const FleetSession& session, const c
     const auto& p = run.played[e];
     const auto hit_conflicts = detector.detect(p.hit, p.closures);
     io::SpaceTimeOptions options = spaceTimeOptions(
-        session, p.hit,
+        session, run, p.hit,
         what + "event " + std::to_string(e + 1) + " (" + coordination::toString(p.event.type) +
             "), before re-coordination (" + std::to_string(hit_conflicts.size()) + " conflicts)");
     for (std::size_t k = 0; k < p.hit.size(); ++k) {

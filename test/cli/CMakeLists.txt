@@ -122,6 +122,17 @@ if(TARGET rail_planner_cli)
     "-DEXPECT_STDOUT=conflicts: before 3, after 0\nvalidator on the final plan: conflict-free.*\nrolling horizon: 30.0 s, rolled [1-9][0-9]* times every 15.0 s"
     "-DOUT_FILE=${out}/plan_fault_horizon/plan.json")
 
+  # plan with a remove event: the tables and pictures from before still show
+  # the removed robot (its decision too), the final plan and plan.json not.
+  rail_planner_cli_test(plan_remove "plan|--config|${demo}|--scenario|${data}/remove_scenario.yaml|--out|${out}/plan_remove" 0
+    "-DEXPECT_STDOUT=\nbefore coordination[^\n]*\n[^\n]*\n[^\n]*\n  r1 [^\n]*\n  r2     P2        551    819 .*strategy comparison.*\n  r2 \\(P2\\): .*\nevent 1: robot 2 removed at 10.0 s: conflicts before 0, after 0\n  r2: removed - [^\n]*\n  unchanged: 2 robots keep their itineraries\n\nfinal plan after the events:\n[^\n]*\n[^\n]*\n  r1 [^\n]*\n  r3 [^\n]*\n  removed from the fleet: r2\n\nwrote .*spacetime_event1.svg"
+    "-DOUT_FILE=${out}/plan_remove/spacetime_before.svg"
+    "-DEXPECT_FILE=r2 \\(P2\\)")
+  set_tests_properties(cli.plan_remove PROPERTIES FIXTURES_SETUP plan_remove)
+  rail_planner_cli_test(plan_remove_validates "validate|--config|${demo}|${out}/plan_remove/plan.json" 0
+    "-DEXPECT_STDOUT=plan.json: conflict-free: 2 robots")
+  set_tests_properties(cli.plan_remove_validates PROPERTIES FIXTURES_REQUIRED plan_remove)
+
   # mapf on the shared Moving AI data.
   set(mapf ${RAIL_PLANNER_SHARED_DATA_DIR}/mapf)
   rail_planner_cli_test(mapf_rail_ring

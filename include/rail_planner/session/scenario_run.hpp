@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -37,11 +38,23 @@ struct ScenarioRun {
   std::vector<timing::Conflict> conflicts_after;  ///< ConflictDetector on the final plans
   validation::ValidationReport validation;        ///< the independent validator on the final plans
   std::size_t rolls = 0;                          ///< horizon rolls made (0 without a horizon)
+  /// The request each robot taken out by a remove event served when it left:
+  /// the plans from before still show it, the coordinator no longer knows it.
+  std::map<common::RobotId, coordination::Request> removed;
 
   /// The first event the session refused; nullptr when all were applied.
   const PlayedEvent* refused() const;
   /// Every event applied, no conflict left, the validator clean.
   bool ok() const { return refused() == nullptr && conflicts_after.empty() && validation.ok(); }
+  /**
+   * The request a robot of the run serves: the coordinator's, or for a robot
+   * removed since, the one it served when it left.
+   * @param session the session the run was played on
+   * @param robot the robot
+   * @return its request
+   * @throw std::invalid_argument on a robot the run never had
+   */
+  const coordination::Request& request(const FleetSession& session, common::RobotId robot) const;
 };
 
 /**
@@ -72,6 +85,10 @@ ScenarioRun runScenario(FleetSession& session, const coordination::Scenario& sce
 /// A robot's label in reports: its request's name, else "r<id>".
 /// @throw std::invalid_argument on an unknown robot
 std::string robotName(const FleetSession& session, common::RobotId robot);
+
+/// A robot's label in a run's reports, removed robots included (ScenarioRun::request()).
+/// @throw std::invalid_argument on a robot the run never had
+std::string robotName(const FleetSession& session, const ScenarioRun& run, common::RobotId robot);
 
 /**
  * Writes a run's files into `out_dir` (created if needed): plan.json
