@@ -304,10 +304,9 @@ std::vector<StationIndex> taskRoute(const internal::FleetState& s, const Request
   return classic.stations;
 }
 
-/// A robot parked at the request's start sets off again: the parked window
-/// becomes a pass, the itinerary goes on. @throw std::invalid_argument as addRequest()
-void setOffAgain(internal::FleetState& s, RobotRecord& r, const Request& request, Time release,
-                 EventContext& cx) {
+/// Whether a robot may set off again from the request's start at `release`:
+/// parked there, and arrived by then. @throw std::invalid_argument as addRequest()
+void checkSetOff(const internal::FleetState& s, const RobotRecord& r, const Request& request, Time release) {
   const auto& visits = r.itinerary.visits;
   if (r.status != RobotStatus::Planned || visits.empty() || visits.back().t_out != kInfiniteTime ||
       visits.back().station != request.start) {
@@ -318,6 +317,13 @@ void setOffAgain(internal::FleetState& s, RobotRecord& r, const Request& request
     throw std::invalid_argument("[Coordinator::addRequest] robot " + std::to_string(request.robot) +
                                 " is still underway at " + formatTime(release) + " s");
   }
+}
+
+/// A robot parked at the request's start sets off again (checkSetOff()) on
+/// `route`: the parked window becomes a pass, the itinerary goes on.
+void setOffAgain(internal::FleetState& s, RobotRecord& r, const Request& request, Time release,
+                 const std::vector<StationIndex>& route, EventContext& cx) {
+  const auto& visits = r.itinerary.visits;
   RobotChange change;
   change.robot = request.robot;
   change.what = RobotChange::What::Added;
@@ -335,7 +341,7 @@ void setOffAgain(internal::FleetState& s, RobotRecord& r, const Request& request
   anchor.t_in = visits.back().t_in;
   anchor.earliest_departure = release;
   anchor.release = release;
-  const timing::Itinerary tentative = s.unobstructed(r, anchor, taskRoute(s, request));
+  const timing::Itinerary tentative = s.unobstructed(r, anchor, route);
   // The plan runs from its anchor; the earlier past stays in the prefix.
   r.strategy = Strategy::Initial;
   Cascade(s).applyTentative(r, tentative, cx, s.text.newTaskHappened());
@@ -343,14 +349,19 @@ void setOffAgain(internal::FleetState& s, RobotRecord& r, const Request& request
   cx.result.changes.insert(cx.result.changes.begin(), change);
 }
 
-/// A new robot appears at the request's start. @throw std::invalid_argument as addRequest()
-void appear(internal::FleetState& s, const Request& request, Time release, EventContext& cx) {
-  const auto route = taskRoute(s, request);
+/// Whether a new robot may appear at the request's start at `release`: no
+/// robot stands there for good by then. @throw std::invalid_argument as addRequest()
+void checkAppear(const internal::FleetState& s, const Request& request, Time release) {
   const auto permanent = s.table.permanentHold(request.start);
   if (permanent && permanent->t_in <= release) {
     throw std::invalid_argument("[Coordinator::addRequest] station " + s.sid(request.start) +
                                 " is taken by robot " + std::to_string(permanent->robot));
   }
+}
+
+/// A new robot appears at the request's start (checkAppear()) for `route`.
+void appear(internal::FleetState& s, const Request& request, Time release,
+            const std::vector<StationIndex>& route, EventContext& cx) {
   RobotRecord r;
   r.request = request;
   r.request.release_time = release;
@@ -381,15 +392,21 @@ EventResult Coordinator::addRequest(const Request& request, Time now) {
   if (request.priority < 1 || !std::isfinite(request.release_time)) {
     throw std::invalid_argument("[Coordinator::addRequest] priority must be >= 1, release finite");
   }
+  // Every check before anything changes (the clock, the planner, a record):
+  // a rejected request leaves the coordinator as it was.
+  s.checkTime(now, "addRequest");
+  const Time release = std::max(now, request.release_time);
+  const auto existing = s.robots.find(request.robot);
+  if (existing != s.robots.end()) checkSetOff(s, existing->second, request, release);
+  const auto route = taskRoute(s, request);
+  if (existing == s.robots.end()) checkAppear(s, request, release);
   EventContext cx =
       startEvent(s, now, "addRequest", s.text.requestEvent(request.robot, request.start, request.goal, now));
   s.ensurePlanner();
-  const Time release = std::max(now, request.release_time);
-  const auto existing = s.robots.find(request.robot);
   if (existing != s.robots.end()) {
-    setOffAgain(s, existing->second, request, release, cx);
+    setOffAgain(s, existing->second, request, release, route, cx);
   } else {
-    appear(s, request, release, cx);
+    appear(s, request, release, route, cx);
   }
   return std::move(cx.result);
 }

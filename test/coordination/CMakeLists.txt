@@ -12,7 +12,8 @@ rail_planner_add_test(coordination_test SOURCES
   horizon_policy_test.cpp
   coordination_rule_test.cpp
   fleet_state_test.cpp
-  cascade_test.cpp)
+  cascade_test.cpp
+  rejected_input_test.cpp)
 
 # The main job end to end: `rail_planner plan` on each shipped scenario.
 if(TARGET rail_planner_cli)

@@ -190,8 +190,12 @@ class Coordinator {
   /**
    * A new request: a new robot appears at its start at max(now, release), or a
    * robot parked at its goal sets off again (its itinerary is continued).
+   * Checks everything before changing anything: a rejected request leaves the
+   * coordinator as it was (its clock too).
    * @throw std::invalid_argument when the robot is underway or the start is not
-   *        where it stands, or the start is taken, or a time going back
+   *        where it stands, or the start is taken, or no track joins start and
+   *        goal, a priority < 1, a non-finite release or now, or a time going back
+   * @throw std::out_of_range on a start or goal outside the map
    */
   EventResult addRequest(const Request& request, common::Time now);
 

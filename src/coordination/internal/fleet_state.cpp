@@ -363,7 +363,7 @@ std::vector<RobotId> FleetState::robotsMeeting(const timing::Closure& closure) c
   return out;
 }
 
-void FleetState::advance(Time t, const char* method) {
+void FleetState::checkTime(Time t, const char* method) const {
   if (!std::isfinite(t)) {
     throw std::invalid_argument(std::string("[Coordinator::") + method + "] time must be finite");
   }
@@ -371,6 +371,10 @@ void FleetState::advance(Time t, const char* method) {
     throw std::invalid_argument(std::string("[Coordinator::") + method + "] time " + formatTime(t) +
                                 " s is before the last event's " + formatTime(now) + " s");
   }
+}
+
+void FleetState::advance(Time t, const char* method) {
+  checkTime(t, method);
   now = t;
 }
 }  // namespace rail_planner::coordination::internal

@@ -109,6 +109,9 @@ struct FleetState {
   std::string sid(common::StationIndex s) const { return text.station(s); }
   /// Every robot's itinerary by id, earlier pieces first.
   std::vector<timing::Itinerary> itineraries() const;
+  /// Whether the event time may move to t (finite, never back), changing nothing.
+  /// @throw std::invalid_argument
+  void checkTime(common::Time t, const char* method) const;
   /// The event time moves to t (finite, never back). @throw std::invalid_argument
   void advance(common::Time t, const char* method);
 
