@@ -73,9 +73,8 @@ Coordinator& Coordinator::operator=(Coordinator&&) noexcept = default;
 
 CoordinationReport Coordinator::coordinate(const std::vector<Request>& requests) {
   State& s = *state_;
-  s.robots.clear();
-  s.table = reservation::ReservationTable(*s.map, s.kinematics);
-  s.now = -kInfiniteTime;
+  // Every request is checked before the old fleet goes: a rejected call keeps it.
+  std::map<RobotId, RobotRecord> records;
   std::unordered_set<StationIndex> starts;
   for (const Request& q : requests) {
     if (q.start >= s.map->stationCount() || q.goal >= s.map->stationCount()) {
@@ -90,7 +89,7 @@ CoordinationReport Coordinator::coordinate(const std::vector<Request>& requests)
       throw std::invalid_argument("[Coordinator::coordinate] robot " + std::to_string(q.robot) +
                                   ": release must be finite");
     }
-    if (s.robots.count(q.robot)) {
+    if (records.count(q.robot)) {
       throw std::invalid_argument("[Coordinator::coordinate] duplicate robot id " + std::to_string(q.robot));
     }
     if (!starts.insert(q.start).second) {
@@ -99,8 +98,11 @@ CoordinationReport Coordinator::coordinate(const std::vector<Request>& requests)
     RobotRecord r;
     r.request = q;
     r.priority = q.priority;
-    s.robots.emplace(q.robot, std::move(r));
+    records.emplace(q.robot, std::move(r));
   }
+  s.robots = std::move(records);
+  s.table = reservation::ReservationTable(*s.map, s.kinematics);
+  s.now = -kInfiniteTime;
 
   // With a horizon the first window starts at the earliest release.
   Time first = kInfiniteTime;

@@ -156,5 +156,49 @@ TEST(CoordinatorRejectedInputTest, RejectedAddRequestChangesNothing) {
   expectValid(c, "after the valid events");
 }
 
+TEST(CoordinatorRejectedInputTest, RejectedCoordinateKeepsThePreviousFleet) {
+  const auto map = gridWithIsland();
+  Coordinator c(map, demoKinematics());
+  c.coordinate({request(1, 1, 0, 4, "r1"), request(2, 2, 10, 14, "r2")});
+  c.addRequest(request(3, 3, 7, 5, "r3", 2.0), 2.0);
+  const Coordinator before = c;
+  const auto good = [](common::RobotId id, StationIndex start, StationIndex goal) {
+    return request(id, static_cast<int>(id), start, goal);
+  };
+  const auto rejected = [&](const std::vector<Request>& bad, bool out_of_range, const std::string& what) {
+    SCOPED_TRACE(what);
+    try {
+      c.coordinate(bad);
+      ADD_FAILURE() << "accepted";
+    } catch (const std::out_of_range& e) {
+      EXPECT_TRUE(out_of_range) << e.what();
+      EXPECT_NE(std::string(e.what()).find("[Coordinator::coordinate]"), std::string::npos) << e.what();
+    } catch (const std::invalid_argument& e) {
+      EXPECT_FALSE(out_of_range) << e.what();
+      EXPECT_NE(std::string(e.what()).find("[Coordinator::coordinate]"), std::string::npos) << e.what();
+    }
+    expectSameState(c, before, what);
+  };
+  // The bad request comes last: the good ones before it must not be taken either.
+  rejected({good(4, 1, 3), good(5, 11, 13), good(4, 6, 8)}, false, "duplicate id");
+  rejected({good(4, 1, 3), good(5, 1, 13)}, false, "two robots at one start");
+  rejected({good(4, 1, 3), request(5, 0, 11, 13)}, false, "priority 0");
+  rejected({good(4, 1, 3), request(5, 5, 11, 13, "", std::numeric_limits<double>::infinity())}, false,
+           "infinite release");
+  rejected({good(4, 1, 3), good(5, 11, 16)}, true, "goal outside the map");
+
+  // The next event goes as if the rejected calls had never been made.
+  Coordinator reference = before;
+  expectSameResult(c.removeRobot(2, 3.0), reference.removeRobot(2, 3.0), "remove robot 2");
+  expectSameState(c, reference, "after removing robot 2");
+  // And a valid coordinate() replaces the fleet as on a fresh coordinator.
+  Coordinator fresh(map, demoKinematics());
+  const std::vector<Request> fleet{good(4, 1, 3), good(5, 11, 13)};
+  c.coordinate(fleet);
+  fresh.coordinate(fleet);
+  expectSameState(c, fresh, "after a valid coordinate()");
+  expectValid(c, "after a valid coordinate()");
+}
+
 }  // namespace
 }  // namespace rail_planner::coordination

@@ -129,7 +129,8 @@ class Coordinator {
   Coordinator& operator=(Coordinator&&) noexcept;
 
   /**
-   * Plans a fleet from scratch (see the class comment). Replaces any state.
+   * Plans a fleet from scratch (see the class comment). Replaces any state;
+   * checks every request before, so a rejected call keeps the previous one.
    * @param requests one per robot; robot ids unique, starts distinct
    * @return before/after itineraries, conflicts and the decisions
    * @throw std::invalid_argument on duplicate ids or starts, a priority < 1,
