@@ -5,7 +5,8 @@
   <description>
     Planning and positioning core for fleets of rail-mounted logistics robots:
     time-windowed Dijkstra, conflict coordination, task assignment, a plan
-    validator, a simulator and UWB TDOA localisation, with a ROS 1 node.
+    validator and UWB TDOA localisation, with a ROS 1 node and LCM robot
+    messages.
   </description>
   <maintainer email="rail-planner@example.com">rail_planner developers</maintainer>
   <license>BSD-3-Clause</license>
