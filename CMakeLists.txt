@@ -93,7 +93,7 @@ target_link_libraries(rail_planner_core
   PRIVATE yaml-cpp)
 rail_planner_set_warnings(rail_planner_core)
 
-foreach(module common track timing routing reservation planning coordination tasks validation uwb localization io session)
+foreach(module common track timing routing reservation planning coordination tasks validation uwb localization io session sim)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
     add_subdirectory(src/${module})
   endif()

@@ -1,0 +1,183 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <string>
+
+#include "rail_planner/common/geometry.hpp"
+#include "rail_planner/common/types.hpp"
+#include "rail_planner/localization/planned_route.hpp"
+#include "rail_planner/session/execution_monitor.hpp"
+#include "rail_planner/timing/itinerary.hpp"
+#include "rail_planner/track/kinematics.hpp"
+#include "rail_planner/track/track_map.hpp"
+
+namespace rail_planner::sim {
+
+/// What a simulated robot is doing.
+enum class MotionMode {
+  Idle,     ///< no reservation yet: it stands at its start station
+  Driving,  ///< moving along its reservation
+  Waiting,  ///< stopped where its reservation has it wait (or parked at its goal)
+  Delayed,  ///< stopped by an injected delay
+  Faulted   ///< broken down: stopped until repaired
+};
+
+/// "idle", "driving", "waiting", "delayed", "faulted".
+const char* toString(MotionMode mode);
+
+/// The options of a MotionModel.
+struct MotionOptions {
+  /// Standard deviation of the relative speed error: each advance() drives at
+  /// (1 + σ·N(0, 1)) times the planned speed, clamped to [0.5, 1.5]. 0: exact.
+  double speed_noise = 0.0;
+  /// Seed of the speed noise (the same seed gives the same run).
+  std::uint64_t seed = 1;
+  /// Behind its windows by more than this (s, > 0) is late (the execution monitor's rule).
+  double late_tolerance_s = 2.0;
+};
+
+/// Where a robot is and how it does against its reservation, at one instant.
+struct MotionState {
+  common::Time time = 0.0;
+  MotionMode mode = MotionMode::Idle;
+  /// Its centre is in the zone of this station (within L_n / 2 of it); else kNoStation.
+  common::StationIndex station = common::kNoStation;
+  /// Otherwise on this segment, driving from `from` to `to`, its centre
+  /// `offset_m` metres past `from` (kNoSegment while at a station).
+  common::SegmentIndex segment = common::kNoSegment;
+  common::StationIndex from = common::kNoStation;
+  common::StationIndex to = common::kNoStation;
+  double offset_m = 0.0;
+  /// Where its centre is, along its reservation's route (0 without one).
+  double arc_length_m = 0.0;
+  /// The point in the plane (on the straight line between the stations).
+  common::Point2 point_m = common::Point2::Zero();
+  /// Speed over the last advance, m/s, >= 0.
+  double speed_mps = 0.0;
+  /// Its schedule delay against the reservation (session::ExecutionMonitor:
+  /// > 0 behind, 0 within half a station zone of the plan); 0 without one.
+  common::Duration delay_s = 0.0;
+  /// Behind its windows by more than MotionOptions::late_tolerance_s.
+  bool late = false;
+  /// It is at the end of its reservation's route.
+  bool arrived = false;
+
+  /// The position in the session's form (a station, or a segment and an offset from its station a).
+  /// @param map the track the state was made on
+  /// @return the position
+  session::RailPosition railPosition(const track::TrackMap& map) const;
+};
+
+/**
+ * How a robot drives its reservation with the Table 1 kinematics: the one
+ * motion model that a robot process and a simulator share (no ROS, no LCM).
+ *
+ * The reservation's motion is session::plannedRoute(): the robot's centre is
+ * at a station from t_in + pass/2 to t_out − pass/2 (from t_in to t_out − t_0
+ * at the start, from t_in + t_e on at the goal) and drives the segments in
+ * between at constant speed (v_s on a straight pass). The robot drives each
+ * leg at the planned speed times its speed noise, but never gets ahead of the
+ * plan: its arc length s(t) is min(where it would be driving freely, where
+ * the plan has it at t). So without noise, delays or faults it follows the
+ * plan exactly, stopping where the plan waits; a robot that fell behind
+ * catches up only by cutting the plan's waits short, never by driving faster.
+ * An injected delay or a fault stops it where it is.
+ *
+ * A new reservation replaces the old one at the robot's current place: the
+ * nearest point of the new route to where the new plan has it then (a route
+ * may pass a segment twice); a robot at a station, or near one (its centre
+ * within L_n/2 + L_a/2 of it) while the new route does not use its segment, is
+ * placed at that station. A reservation whose route does not pass where the
+ * robot is gets refused, and the robot keeps the one it drives.
+ */
+class MotionModel {
+ public:
+  /**
+   * @param map the track (referenced; must outlive the model)
+   * @param kinematics the robot's Table 1 kinematics
+   * @param start the station it stands at
+   * @param t0 the time it stands there from
+   * @param options speed noise, seed, late tolerance
+   * @throw std::invalid_argument on invalid kinematics, a non-finite t0, a
+   *        speed noise that is not finite and in [0, 0.5], or a late tolerance
+   *        that is not finite and > 0
+   * @throw std::out_of_range on a start station outside the map
+   */
+  MotionModel(const track::TrackMap& map, const track::Kinematics& kinematics, common::StationIndex start,
+              common::Time t0, const MotionOptions& options = {});
+
+  /**
+   * Drives the reservation from time t on (advances to t first).
+   * @param itinerary the reservation (visits in driving order, t_out may be kInfiniteTime at the end)
+   * @param t now
+   * @return nullopt when taken, else why it was refused (the robot keeps its
+   *         reservation): no visits, stations not joined, times that go back,
+   *         or a route that does not pass where the robot is
+   * @throw std::invalid_argument when t is before the model's time or not finite
+   */
+  std::optional<std::string> setReservation(const timing::Itinerary& itinerary, common::Time t);
+
+  /**
+   * Drives on until time t.
+   * @param t now, >= the model's time
+   * @throw std::invalid_argument when t is before the model's time or not finite
+   */
+  void advanceTo(common::Time t);
+
+  /**
+   * Stops it for `duration` seconds from t (advances to t first); a delay
+   * injected while one runs extends it.
+   * @param t now
+   * @param duration > 0
+   * @throw std::invalid_argument on a bad time (as advanceTo) or a duration that is not finite and > 0
+   */
+  void delay(common::Time t, common::Duration duration);
+
+  /**
+   * It breaks down at t (advances to t first): stopped until repair().
+   * @param t now
+   * @throw std::invalid_argument on a bad time (as advanceTo)
+   */
+  void fault(common::Time t);
+
+  /**
+   * It is repaired at t and drives on from where it stopped, behind its plan.
+   * @param t now
+   * @throw std::invalid_argument on a bad time (as advanceTo)
+   */
+  void repair(common::Time t);
+
+  /// @return where it is now and how it does against its reservation
+  MotionState state() const;
+
+  bool faulted() const { return faulted_; }
+  bool hasReservation() const { return itinerary_.has_value(); }
+  /// @return the reservation it drives (nullopt before the first)
+  const std::optional<timing::Itinerary>& reservation() const { return itinerary_; }
+  common::Time time() const { return time_; }
+
+ private:
+  void checkTime(common::Time t, const char* where) const;
+  /// The station its centre is at, when it is exactly at one (or has no legs to be on).
+  std::optional<common::StationIndex> exactStation() const;
+
+  const track::TrackMap* map_;
+  track::Kinematics kinematics_;
+  MotionOptions options_;
+  session::ExecutionMonitor monitor_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> noise_{0.0, 1.0};
+
+  common::StationIndex start_;
+  common::Time time_;
+  std::optional<timing::Itinerary> itinerary_;
+  std::optional<localization::PlannedRoute> route_;
+  double s_ = 0.0;
+  double speed_ = 0.0;
+  bool faulted_ = false;
+  common::Time delayed_until_ = -common::kInfiniteTime;
+};
+
+}  // namespace rail_planner::sim

@@ -1,0 +1,3 @@
+rail_planner_add_test(sim_test SOURCES
+  motion_model_test.cpp
+  uwb_tag_test.cpp)

@@ -1,0 +1,267 @@
+// The motion model against hand-computed Table 1 numbers (demo kinematics:
+// v_s 1 m/s, v_g 0.5 m/s, L_n 2 m, L_a 1 m, so t_s = 3 s, t_0 = t_e = 1.5 s,
+// t_g = (L_a + π/2 L_n) / v_g = 2 + 2π s).
+#include "rail_planner/sim/motion_model.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "coordination/fixtures.hpp"
+#include "rail_planner/session/execution_monitor.hpp"
+#include "rail_planner/timing/window_model.hpp"
+
+namespace rail_planner::sim {
+namespace {
+
+using coordination::test::demoKinematics;
+using coordination::test::gridMap;
+using coordination::test::timed;
+
+// 0 —5 m— 1 —5 m— 2 —5 m— 3: leaving 0 at 0 s, the robot holds 0 [0, 1.5],
+// 1 [3.5, 6.5], 2 [8.5, 11.5], 3 [13.5, inf); its centre is at 1 at 5 s, at 2
+// at 10 s, at 3 from 15 s, driving at 1 m/s in between.
+class MotionModelTest : public ::testing::Test {
+ protected:
+  track::TrackMap map = gridMap(4, 1);
+  track::Kinematics k = demoKinematics();
+  timing::Itinerary plan = timed(map, k, 1, {0, 1, 2, 3}, 0.0);
+};
+
+TEST_F(MotionModelTest, WithoutNoiseItFollowsThePlanExactly) {
+  MotionModel robot(map, k, 0, 0.0);
+  EXPECT_EQ(robot.state().mode, MotionMode::Idle);
+  EXPECT_EQ(robot.state().station, 0u);
+  ASSERT_FALSE(robot.setReservation(plan, 0.0));
+  for (int step = 1; step <= 200; ++step) {
+    const double t = 0.1 * step;
+    robot.advanceTo(t);
+    const MotionState s = robot.state();
+    EXPECT_NEAR(s.arc_length_m, std::min(t, 15.0), 1e-9) << t;
+    EXPECT_EQ(s.delay_s, 0.0) << t;
+    EXPECT_FALSE(s.late);
+  }
+  EXPECT_TRUE(robot.state().arrived);
+  EXPECT_EQ(robot.state().station, 3u);
+  EXPECT_EQ(robot.state().mode, MotionMode::Waiting);
+  EXPECT_EQ(robot.state().speed_mps, 0.0);
+}
+
+TEST_F(MotionModelTest, ItIsAtAStationWhileItsCentreIsInTheZone) {
+  MotionModel robot(map, k, 0, 0.0);
+  ASSERT_FALSE(robot.setReservation(plan, 0.0));
+  robot.advanceTo(0.9);  // 0.9 m past 0: in 0's zone (1 m each side)
+  EXPECT_EQ(robot.state().station, 0u);
+  robot.advanceTo(2.5);  // the middle of 0-1
+  MotionState s = robot.state();
+  EXPECT_EQ(s.station, common::kNoStation);
+  EXPECT_EQ(s.segment, *map.findSegment(0, 1));
+  EXPECT_EQ(s.from, 0u);
+  EXPECT_EQ(s.to, 1u);
+  EXPECT_DOUBLE_EQ(s.offset_m, 2.5);
+  EXPECT_DOUBLE_EQ(s.speed_mps, 1.0);
+  EXPECT_EQ(s.mode, MotionMode::Driving);
+  EXPECT_NEAR(s.point_m.x(), 2.5, 1e-12);
+  robot.advanceTo(4.2);
+  EXPECT_EQ(robot.state().station, 1u);
+  robot.advanceTo(8.0);  // 3 m past 1 towards 2
+  s = robot.state();
+  EXPECT_EQ(s.from, 1u);
+  EXPECT_EQ(s.to, 2u);
+  EXPECT_DOUBLE_EQ(s.offset_m, 3.0);
+  // The session's form: offset from the segment's station a.
+  const auto position = s.railPosition(map);
+  EXPECT_EQ(position.segment, s.segment);
+  EXPECT_DOUBLE_EQ(position.offset_m, map.segment(s.segment).a == 1u ? 3.0 : 2.0);
+}
+
+TEST_F(MotionModelTest, ItStopsWhereThePlanWaits) {
+  // 4 s of waiting at 1: window [3.5, 10.5], centre there from 5 to 9 s.
+  const auto waited = timed(map, k, 1, {0, 1, 2, 3}, 0.0, {0.0, 4.0, 0.0, 0.0});
+  MotionModel robot(map, k, 0, 0.0);
+  ASSERT_FALSE(robot.setReservation(waited, 0.0));
+  robot.advanceTo(7.0);
+  EXPECT_DOUBLE_EQ(robot.state().arc_length_m, 5.0);
+  robot.advanceTo(7.5);
+  EXPECT_EQ(robot.state().mode, MotionMode::Waiting);
+  EXPECT_EQ(robot.state().station, 1u);
+  robot.advanceTo(10.0);
+  EXPECT_DOUBLE_EQ(robot.state().arc_length_m, 6.0);
+  robot.advanceTo(19.0);
+  EXPECT_TRUE(robot.state().arrived);
+}
+
+TEST_F(MotionModelTest, ADelayStopsItAndMakesItLate) {
+  MotionModel robot(map, k, 0, 0.0);
+  ASSERT_FALSE(robot.setReservation(plan, 0.0));
+  robot.delay(2.0, 4.0);
+  robot.advanceTo(5.0);
+  MotionState s = robot.state();
+  EXPECT_EQ(s.mode, MotionMode::Delayed);
+  EXPECT_DOUBLE_EQ(s.arc_length_m, 2.0);
+  EXPECT_EQ(s.speed_mps, 0.0);
+  // Half a zone of slack: the plan had the centre within 1 m of here until 3 s.
+  EXPECT_DOUBLE_EQ(s.delay_s, 2.0);
+  EXPECT_FALSE(s.late);  // not beyond the 2 s tolerance yet
+  robot.advanceTo(6.0);
+  EXPECT_DOUBLE_EQ(robot.state().delay_s, 3.0);
+  EXPECT_TRUE(robot.state().late);
+  // It drives on at the planned speed, 4 s behind: at 3 at 19 s.
+  robot.advanceTo(8.0);
+  EXPECT_DOUBLE_EQ(robot.state().arc_length_m, 4.0);
+  EXPECT_DOUBLE_EQ(robot.state().speed_mps, 1.0);
+  EXPECT_DOUBLE_EQ(robot.state().delay_s, 3.0);
+  robot.advanceTo(18.5);
+  EXPECT_FALSE(robot.state().arrived);
+  robot.advanceTo(19.0);
+  EXPECT_TRUE(robot.state().arrived);
+  EXPECT_EQ(robot.state().delay_s, 0.0);  // parked at its goal: on plan
+}
+
+TEST_F(MotionModelTest, ALateRobotCatchesUpOnlyByCuttingAWaitShort) {
+  const auto waited = timed(map, k, 1, {0, 1, 2, 3}, 0.0, {0.0, 4.0, 0.0, 0.0});
+  MotionModel robot(map, k, 0, 0.0);
+  ASSERT_FALSE(robot.setReservation(waited, 0.0));
+  robot.delay(2.0, 3.0);  // at 1 at 8 s instead of 5 s; the plan keeps it there until 9 s
+  robot.advanceTo(8.0);
+  EXPECT_DOUBLE_EQ(robot.state().arc_length_m, 5.0);
+  robot.advanceTo(9.0);
+  EXPECT_DOUBLE_EQ(robot.state().arc_length_m, 5.0);  // no earlier than the plan
+  robot.advanceTo(12.0);
+  EXPECT_DOUBLE_EQ(robot.state().arc_length_m, 8.0);
+  EXPECT_EQ(robot.state().delay_s, 0.0);
+}
+
+TEST_F(MotionModelTest, AFaultStopsItUntilRepaired) {
+  MotionModel robot(map, k, 0, 0.0);
+  ASSERT_FALSE(robot.setReservation(plan, 0.0));
+  robot.fault(2.0);
+  EXPECT_TRUE(robot.faulted());
+  robot.advanceTo(10.0);
+  EXPECT_EQ(robot.state().mode, MotionMode::Faulted);
+  EXPECT_DOUBLE_EQ(robot.state().arc_length_m, 2.0);
+  EXPECT_TRUE(robot.state().late);
+  robot.repair(10.0);
+  robot.advanceTo(11.0);
+  EXPECT_DOUBLE_EQ(robot.state().arc_length_m, 3.0);
+  EXPECT_EQ(robot.state().mode, MotionMode::Driving);
+  robot.advanceTo(23.0);
+  EXPECT_TRUE(robot.state().arrived);
+}
+
+TEST(MotionModelTurn, ATurnPassIsDrivenAtTheTurnTiming) {
+  // 0 (0,0) — 1 (5,0) — 3 (5,5) on a 2×2 grid: a 90° turn at 1. Windows:
+  // 0 [0, 1.5], 1 [3.5, 3.5 + t_g], 3 from 5.5 + t_g; centre at 1 at
+  // 3.5 + t_g/2 = 4.5 + π, at 3 at 7 + t_g = 9 + 2π.
+  const auto map = gridMap(2, 2);
+  const auto k = demoKinematics();
+  const auto plan = timed(map, k, 1, {0, 1, 3}, 0.0);
+  const double t_g = 2.0 + 2.0 * M_PI;
+  ASSERT_NEAR(timing::WindowModel(k).turnPass(), t_g, 1e-12);
+  ASSERT_NEAR(plan.visits[1].t_out, 3.5 + t_g, 1e-12);
+  MotionModel robot(map, k, 0, 0.0);
+  ASSERT_FALSE(robot.setReservation(plan, 0.0));
+  const double at_1 = 4.5 + M_PI;
+  robot.advanceTo(0.5 * at_1);
+  EXPECT_NEAR(robot.state().arc_length_m, 2.5, 1e-9);
+  EXPECT_NEAR(robot.state().speed_mps, 5.0 / at_1, 1e-9);
+  robot.advanceTo(at_1);
+  EXPECT_EQ(robot.state().station, 1u);
+  robot.advanceTo(at_1 + 0.5 * (9.0 + 2.0 * M_PI - at_1));
+  EXPECT_EQ(robot.state().from, 1u);
+  EXPECT_EQ(robot.state().to, 3u);
+  EXPECT_NEAR(robot.state().offset_m, 2.5, 1e-9);
+  robot.advanceTo(9.0 + 2.0 * M_PI);
+  EXPECT_TRUE(robot.state().arrived);
+}
+
+TEST_F(MotionModelTest, SpeedNoiseNeverPutsItAheadAndIsReproducible) {
+  MotionOptions options;
+  options.speed_noise = 0.2;
+  options.seed = 7;
+  const auto route = session::plannedRoute(map, timing::WindowModel(k), plan);
+  const auto run = [&](std::uint64_t seed) {
+    options.seed = seed;
+    MotionModel robot(map, k, 0, 0.0, options);
+    EXPECT_FALSE(robot.setReservation(plan, 0.0));
+    std::vector<double> s;
+    double behind = 0.0;
+    for (int step = 1; step <= 300; ++step) {
+      const double t = 0.1 * step;
+      robot.advanceTo(t);
+      s.push_back(robot.state().arc_length_m);
+      EXPECT_LE(s.back(), route.expectedArcLength(t) + 1e-9) << t;
+      behind = std::max(behind, route.expectedArcLength(t) - s.back());
+    }
+    EXPECT_GT(behind, 0.0);  // slower steps do put it behind
+    EXPECT_TRUE(robot.state().arrived);
+    return s;
+  };
+  EXPECT_EQ(run(7), run(7));
+  EXPECT_NE(run(7), run(8));
+}
+
+TEST_F(MotionModelTest, ANewReservationTakesOverWhereTheRobotIs) {
+  MotionModel robot(map, k, 0, 0.0);
+  ASSERT_FALSE(robot.setReservation(plan, 0.0));
+  robot.advanceTo(7.5);  // 2.5 m past 1 towards 2
+  // From 1 again, departing at 5 s: the new plan has it 2.5 m past 1 at 7.5 s too.
+  const auto replan = timed(map, k, 1, {1, 2, 3}, 5.0);
+  ASSERT_FALSE(robot.setReservation(replan, 7.5));
+  EXPECT_DOUBLE_EQ(robot.state().arc_length_m, 2.5);
+  EXPECT_EQ(robot.state().from, 1u);
+  robot.advanceTo(10.0);
+  EXPECT_EQ(robot.state().station, 2u);
+  EXPECT_EQ(robot.reservation()->visits.front().station, 1u);
+}
+
+TEST_F(MotionModelTest, ARouteThatDoesNotPassTheRobotIsRefused) {
+  MotionModel robot(map, k, 0, 0.0);
+  ASSERT_FALSE(robot.setReservation(plan, 0.0));
+  robot.advanceTo(7.5);  // 2.5 m past 1 towards 2: beyond 1's zone and body
+  const auto back = timed(map, k, 1, {1, 0}, 7.5);
+  const auto refused = robot.setReservation(back, 7.5);
+  ASSERT_TRUE(refused);
+  EXPECT_NE(refused->find("between stations 2 and 3"), std::string::npos) << *refused;
+  EXPECT_EQ(robot.reservation()->visits.size(), 4u);  // it keeps driving the old one
+  robot.advanceTo(8.0);
+  EXPECT_DOUBLE_EQ(robot.state().arc_length_m, 8.0);
+  // Nothing to drive, stations not joined: refused with a reason, nothing changes.
+  EXPECT_TRUE(robot.setReservation(timing::Itinerary{}, 8.0));
+  timing::Itinerary jump = plan;
+  jump.visits.erase(jump.visits.begin() + 1);
+  const auto not_joined = robot.setReservation(jump, 8.0);
+  ASSERT_TRUE(not_joined);
+  EXPECT_NE(not_joined->find("not a drivable route"), std::string::npos) << *not_joined;
+  EXPECT_DOUBLE_EQ(robot.state().arc_length_m, 8.0);
+}
+
+TEST_F(MotionModelTest, NearAStationANewRouteFromThereIsTaken) {
+  MotionModel robot(map, k, 0, 0.0);
+  ASSERT_FALSE(robot.setReservation(plan, 0.0));
+  robot.advanceTo(6.2);  // 1.2 m past 1: its body still reaches 1's zone
+  const auto back = timed(map, k, 1, {1, 0}, 6.2);
+  ASSERT_FALSE(robot.setReservation(back, 6.2));
+  EXPECT_EQ(robot.state().station, 1u);
+  EXPECT_DOUBLE_EQ(robot.state().arc_length_m, 0.0);
+}
+
+TEST_F(MotionModelTest, BadArgumentsThrow) {
+  MotionOptions noisy;
+  noisy.speed_noise = 0.6;
+  EXPECT_THROW(MotionModel(map, k, 0, 0.0, noisy), std::invalid_argument);
+  MotionOptions no_tolerance;
+  no_tolerance.late_tolerance_s = 0.0;
+  EXPECT_THROW(MotionModel(map, k, 0, 0.0, no_tolerance), std::invalid_argument);
+  EXPECT_THROW(MotionModel(map, k, 99, 0.0), std::out_of_range);
+  EXPECT_THROW(MotionModel(map, k, 0, std::nan("")), std::invalid_argument);
+  MotionModel robot(map, k, 0, 5.0);
+  EXPECT_THROW(robot.advanceTo(4.0), std::invalid_argument);
+  EXPECT_THROW(robot.delay(6.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(robot.fault(std::nan("")), std::invalid_argument);
+  EXPECT_EQ(robot.time(), 5.0);
+}
+
+}  // namespace
+}  // namespace rail_planner::sim
