@@ -36,3 +36,14 @@ target_include_directories(rail_planner_lcm_bridge PUBLIC ${CMAKE_CURRENT_SOURCE
 target_link_libraries(rail_planner_lcm_bridge PUBLIC rail_planner::adapters rail_planner::lcmtypes)
 add_dependencies(rail_planner_lcm_bridge rail_planner_lcmtypes_cpp)
 rail_planner_set_warnings(rail_planner_lcm_bridge)
+
+# The robot agent: a simulated robot as its own process (rail_planner_robot).
+find_package(CLI11 REQUIRED)
+add_library(rail_planner_robot_agent STATIC robot_agent.cpp)
+target_include_directories(rail_planner_robot_agent PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rail_planner_robot_agent PUBLIC rail_planner::core rail_planner::lcm_bridge)
+rail_planner_set_warnings(rail_planner_robot_agent)
+add_executable(rail_planner_robot robot_agent_main.cpp)
+target_link_libraries(rail_planner_robot PRIVATE rail_planner_robot_agent CLI11::CLI11)
+rail_planner_set_warnings(rail_planner_robot)
+install(TARGETS rail_planner_robot RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

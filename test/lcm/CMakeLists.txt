@@ -10,7 +10,8 @@ set_property(DIRECTORY APPEND PROPERTY LABELS lcm)
 rail_planner_add_test(lcm_test SOURCES
   lcm_conversions_test.cpp
   memq_test.cpp
-  LIBS rail_planner::lcm_bridge)
+  robot_agent_test.cpp
+  LIBS rail_planner::lcm_bridge rail_planner_robot_agent)
 
 # The network-namespace harness (test/netns_run.sh), checked on its own.
 add_test(NAME netns_harness COMMAND ${PROJECT_SOURCE_DIR}/test/netns_selftest.sh)

@@ -1,0 +1,217 @@
+// A simulated robot on LCM: reservations in, states and TDOA cycles out.
+#include "robot_agent.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+#include "lcm_channels.hpp"
+#include "lcm_conversions.hpp"
+#include "rail_planner_adapters/wire_codes.hpp"
+
+namespace rail_planner_lcm {
+namespace {
+
+namespace wire = rail_planner_adapters::wire;
+using rail_planner::common::kInfiniteTime;
+
+const rail_planner::track::RobotSpec& specOf(const rail_planner::track::WorkshopConfig& workshop,
+                                             rail_planner::common::RobotId robot) {
+  for (const auto& spec : workshop.fleet) {
+    if (spec.id == robot) return spec;
+  }
+  throw std::invalid_argument("[RobotAgent] robot " + std::to_string(robot) + " is not in the fleet of " +
+                              workshop.name);
+}
+
+rail_planner::common::StationIndex homeOf(const rail_planner::track::WorkshopConfig& workshop,
+                                          rail_planner::common::RobotId robot) {
+  return workshop.track.indexOf(specOf(workshop, robot).home);
+}
+
+void checkNonNegative(const std::optional<double>& value, const char* what) {
+  if (value && !(std::isfinite(*value) && *value >= 0.0)) {
+    throw std::invalid_argument(std::string("[RobotAgent] ") + what + " must be finite and >= 0");
+  }
+}
+
+/// The earliest time a reservation names, in whole seconds since the Unix epoch (0 at the least).
+double earliestSeconds(const reservation_t& msg) {
+  std::int64_t earliest = msg.utime;
+  for (const auto& visit : msg.visits) earliest = std::min(earliest, visit.t_in_utime);
+  return std::max(0.0, std::floor(static_cast<double>(earliest) * 1e-6));
+}
+
+}  // namespace
+
+RobotAgent::RobotAgent(const rail_planner::track::WorkshopConfig& workshop, RobotAgentOptions options,
+                       lcm::LCM& lcm, Clock clock)
+    : workshop_(&workshop),
+      options_(std::move(options)),
+      lcm_(&lcm),
+      clock_(std::move(clock)),
+      epoch_unix_s_(std::floor(clock_())),
+      model_(workshop.track, workshop.kinematics, homeOf(workshop, options_.robot), planNow(), options_.motion) {
+  if (!(std::isfinite(options_.state_rate_hz) && options_.state_rate_hz > 0.0)) {
+    throw std::invalid_argument("[RobotAgent] the state rate must be finite and > 0");
+  }
+  if (!(std::isfinite(options_.tdoa_rate_hz) && options_.tdoa_rate_hz >= 0.0)) {
+    throw std::invalid_argument("[RobotAgent] the TDOA rate must be finite and >= 0");
+  }
+  checkNonNegative(options_.fault_at_s, "the fault time");
+  checkNonNegative(options_.repair_after_s, "the repair time");
+  if (options_.tdoa_rate_hz > 0.0) {
+    tag_.emplace(options_.anchors, options_.uwb_sigma_m, options_.tag_height_m,
+                 options_.motion.seed ^ 0x9e3779b97f4a7c15ULL);
+  }
+  next_state_ = next_tdoa_ = model_.time();
+  lcm.subscribe(reservationChannel(options_.robot), &RobotAgent::onReservation, this);
+}
+
+void RobotAgent::drop(const std::string& why) {
+  ++dropped_;
+  std::cerr << "[robot " << options_.robot << "] reservation dropped: " << why << "\n";
+}
+
+void RobotAgent::onReservation(const lcm::ReceiveBuffer* /*buffer*/, const std::string& /*channel*/,
+                               const reservation_t* msg) {
+  if (msg->robot_id != options_.robot) {
+    drop("it is for robot " + std::to_string(msg->robot_id));
+    return;
+  }
+  // Read it with an epoch no later than its earliest time, then move it to our clock.
+  const double msg_epoch = std::min(epoch_unix_s_, earliestSeconds(*msg));
+  const auto plan = fromLcm(*msg, workshop_->track, msg_epoch);
+  if (!plan) {
+    drop(plan.error());
+    return;
+  }
+  const auto plan_id = static_cast<std::int64_t>(plan->plan_id);
+  if (plan_id_ && plan_id == *plan_id_) return;  // the same plan again (republished with the others)
+  if (plan_id_ && plan_id < *plan_id_) {
+    drop("plan " + std::to_string(plan_id) + " is older than plan " + std::to_string(*plan_id_) + " it drives");
+    return;
+  }
+  rail_planner::timing::Itinerary itinerary = plan->itinerary;
+  const double shift = msg_epoch - epoch_unix_s_;
+  const auto move = [shift](double t) { return std::isinf(t) ? t : t + shift; };
+  for (auto& visit : itinerary.visits) {
+    visit.t_in = move(visit.t_in);
+    visit.t_out = move(visit.t_out);
+  }
+  itinerary.departure = move(itinerary.departure);
+  itinerary.arrival = move(itinerary.arrival);
+  const double now = std::max(planNow(), model_.time());
+  if (const auto refused = model_.setReservation(itinerary, now)) {
+    drop("plan " + std::to_string(plan_id) + ": " + *refused);
+    return;
+  }
+  plan_id_ = plan_id;
+  ++taken_;
+  if (!first_plan_at_) first_plan_at_ = now;
+  was_late_ = false;
+  late_reported_s_ = 0.0;
+  std::cerr << "[robot " << options_.robot << "] drives plan " << plan_id << " (" << itinerary.visits.size()
+            << " visits)\n";
+}
+
+void RobotAgent::publishState(int condition, double delay_s) {
+  const auto s = model_.state();
+  rail_planner_adapters::RobotReport report;
+  report.robot = options_.robot;
+  report.condition = condition == wire::kConditionFault     ? rail_planner_adapters::RobotCondition::Fault
+                     : condition == wire::kConditionCleared ? rail_planner_adapters::RobotCondition::Cleared
+                     : condition == wire::kConditionLate    ? rail_planner_adapters::RobotCondition::Late
+                                                            : rail_planner_adapters::RobotCondition::Ok;
+  if (s.station != rail_planner::common::kNoStation) {
+    report.position.kind = rail_planner_adapters::RailPosition::Kind::AtStation;
+    report.position.station = s.station;
+  } else {
+    report.position.kind = rail_planner_adapters::RailPosition::Kind::OnSegment;
+    report.position.segment = s.segment;
+    report.position.from = s.from;
+    report.position.to = s.to;
+    report.position.offset_m = s.offset_m;
+  }
+  report.speed_mps = s.speed_mps;
+  report.delay_s = condition == wire::kConditionLate ? delay_s : 0.0;
+  report.time = s.time;
+  const auto msg = toLcm(report, workshop_->track, epoch_unix_s_);
+  if (!msg) {
+    std::cerr << "[robot " << options_.robot << "] state not sent: " << msg.error() << "\n";
+    return;
+  }
+  lcm_->publish(kRobotStateChannel, &*msg);
+}
+
+void RobotAgent::publishTdoa() {
+  rail_planner_adapters::RobotTdoaCycle cycle;
+  cycle.robot = options_.robot;
+  cycle.time = model_.time();
+  cycle.measurement = tag_->measure(model_.state().point_m);
+  const auto msg = toLcm(cycle, tag_->anchors(), epoch_unix_s_);
+  if (!msg) {
+    std::cerr << "[robot " << options_.robot << "] TDOA cycle not sent: " << msg.error() << "\n";
+    return;
+  }
+  lcm_->publish(kTdoaChannel, &*msg);
+}
+
+double RobotAgent::step() {
+  const double now = std::max(planNow(), model_.time());
+  double due = kInfiniteTime;  // the next fault or repair
+  if (first_plan_at_ && options_.fault_at_s && !faulted_at_) {
+    const double at = *first_plan_at_ + *options_.fault_at_s;
+    if (now >= at) {
+      model_.fault(now);
+      faulted_at_ = now;
+      publishState(wire::kConditionFault, 0.0);
+      std::cerr << "[robot " << options_.robot << "] broke down\n";
+    } else {
+      due = at;
+    }
+  }
+  if (faulted_at_ && !repaired_ && options_.repair_after_s) {
+    const double at = *faulted_at_ + *options_.repair_after_s;
+    if (now >= at) {
+      model_.repair(now);
+      repaired_ = true;
+      publishState(wire::kConditionCleared, 0.0);
+      next_state_ = now + 1.0 / options_.state_rate_hz;
+      std::cerr << "[robot " << options_.robot << "] repaired\n";
+    } else {
+      due = std::min(due, at);
+    }
+  }
+  model_.advanceTo(now);
+  if (model_.faulted()) return epoch_unix_s_ + due;  // silent until repaired
+
+  if (now >= next_state_) {
+    const auto s = model_.state();
+    const double tolerance = options_.motion.late_tolerance_s;
+    if (s.late && (!was_late_ || s.delay_s >= late_reported_s_ + tolerance)) {
+      publishState(wire::kConditionLate, s.delay_s);
+      late_reported_s_ = s.delay_s;
+      std::cerr << "[robot " << options_.robot << "] late by " << s.delay_s << " s\n";
+    } else {
+      publishState(wire::kConditionOk, 0.0);
+    }
+    if (!s.late) late_reported_s_ = 0.0;
+    was_late_ = s.late;
+    next_state_ = std::max(next_state_ + 1.0 / options_.state_rate_hz, now);
+  }
+  double next = std::min(due, next_state_);
+  if (tag_) {
+    if (now >= next_tdoa_) {
+      publishTdoa();
+      next_tdoa_ = std::max(next_tdoa_ + 1.0 / options_.tdoa_rate_hz, now);
+    }
+    next = std::min(next, next_tdoa_);
+  }
+  return epoch_unix_s_ + next;
+}
+
+}  // namespace rail_planner_lcm

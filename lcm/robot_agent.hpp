@@ -1,0 +1,112 @@
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "rail_planner/common/types.hpp"
+#include "rail_planner/sim/motion_model.hpp"
+#include "rail_planner/sim/uwb_tag.hpp"
+#include "rail_planner/track/workshop_config.hpp"
+#include "rail_planner/uwb/tdoa_csv.hpp"
+#include "rail_planner_lcm/reservation_t.hpp"
+
+namespace rail_planner_lcm {
+
+/// How a simulated robot behaves (rail_planner_robot's options).
+struct RobotAgentOptions {
+  rail_planner::common::RobotId robot = 0;  ///< its id in the workshop's fleet
+  double state_rate_hz = 10.0;              ///< robot_state_t heartbeats per second, > 0
+  double tdoa_rate_hz = 2.0;                ///< tdoa_cycle_t per second; 0: none
+  rail_planner::sim::MotionOptions motion;  ///< speed noise, seed, late tolerance
+  /// Breaks down this many seconds after its first reservation arrived (nullopt: never).
+  std::optional<double> fault_at_s;
+  /// Repaired this many seconds after it broke down (nullopt: never).
+  std::optional<double> repair_after_s;
+  rail_planner::uwb::AnchorTable anchors;  ///< its UWB anchors (ids as the planner's table)
+  double uwb_sigma_m = 0.1;                ///< σ of each anchor's range noise
+  double tag_height_m = 0.3;               ///< its tag's height (3-D anchors)
+};
+
+/**
+ * A simulated robot on LCM: it takes its reservations from
+ * RAIL_PLANNER_RESERVATION_<id>, drives them with sim::MotionModel on the
+ * wall clock and publishes robot_state_t on RAIL_PLANNER_STATE (OK with its
+ * position at the state rate; LATE when behind its windows beyond the late
+ * tolerance, again each time the delay grew by another tolerance; FAULT the
+ * moment it breaks down, then nothing until CLEARED when repaired) and
+ * simulated tdoa_cycle_t on RAIL_PLANNER_TDOA while it is not broken down.
+ *
+ * Reservation times are absolute (utime), so the robot needs no planner
+ * epoch: each message is read with an epoch no later than its own earliest
+ * time and then moved to the robot's clock (plan time 0 = when it started).
+ * A reservation for another robot, one older than the plan it drives (by
+ * plan_id), one that does not convert, and one whose route does not pass
+ * where the robot is are dropped with a warning on stderr; it keeps driving.
+ */
+class RobotAgent {
+ public:
+  /// Seconds since the Unix epoch, now.
+  using Clock = std::function<double()>;
+
+  /**
+   * Subscribes to its reservation channel on `lcm`.
+   * @param workshop the track, kinematics and fleet (referenced; must outlive the agent)
+   * @param options its options (the robot must be in the fleet)
+   * @param lcm the LCM instance (referenced; the caller runs handle())
+   * @param clock the wall clock (injectable for tests)
+   * @throw std::invalid_argument on a robot that is not in the fleet, a rate
+   *        that is not finite and > 0 (TDOA: >= 0), a fault or repair time
+   *        that is not finite and >= 0, or bad motion or UWB options
+   */
+  RobotAgent(const rail_planner::track::WorkshopConfig& workshop, RobotAgentOptions options, lcm::LCM& lcm,
+             Clock clock);
+
+  /**
+   * Drives to the clock's now, breaks down or is repaired when due, and
+   * publishes what is due (call it at least at the state rate).
+   * @return the time of the next publication, seconds since the Unix epoch
+   */
+  double step();
+
+  /// @return the motion state at the last step
+  rail_planner::sim::MotionState state() const { return model_.state(); }
+  /// @return the plan id it drives (nullopt before its first reservation)
+  std::optional<std::int64_t> planId() const { return plan_id_; }
+  /// @return reservations taken, and dropped (with a warning) so far
+  int reservationsTaken() const { return taken_; }
+  int reservationsDropped() const { return dropped_; }
+
+  /// The LCM handler of its reservation channel.
+  void onReservation(const lcm::ReceiveBuffer* buffer, const std::string& channel, const reservation_t* msg);
+
+ private:
+  double planNow() const { return clock_() - epoch_unix_s_; }
+  void drop(const std::string& why);
+  void publishState(int condition, double delay_s);
+  void publishTdoa();
+
+  const rail_planner::track::WorkshopConfig* workshop_;
+  RobotAgentOptions options_;
+  lcm::LCM* lcm_;
+  Clock clock_;
+  double epoch_unix_s_;  ///< plan time 0 of the robot's clock: when it started, whole seconds
+  rail_planner::sim::MotionModel model_;
+  std::optional<rail_planner::sim::UwbTag> tag_;
+
+  std::optional<std::int64_t> plan_id_;
+  std::optional<double> first_plan_at_;      ///< plan time its first reservation arrived
+  std::optional<double> faulted_at_;
+  bool repaired_ = false;
+  bool was_late_ = false;
+  double late_reported_s_ = 0.0;             ///< the delay of the last LATE it published
+  double next_state_ = 0.0;                  ///< plan times of the next publications
+  double next_tdoa_ = 0.0;
+  int taken_ = 0;
+  int dropped_ = 0;
+};
+
+}  // namespace rail_planner_lcm
