@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "rail_planner/timing/route_timing.hpp"
 #include "rail_planner/timing/window_model.hpp"
 
 namespace rail_planner::sim {
@@ -17,23 +18,8 @@ using common::Time;
 /// Arc lengths this close are the same point (rounding of the leg sums).
 constexpr double kSamePoint_m = 1e-9;
 
-/// Arc length of each visit's station along the route (empty when two are not joined).
-std::vector<double> visitArcLengths(const track::TrackMap& map, const timing::Itinerary& itinerary) {
-  std::vector<double> s(itinerary.visits.size(), 0.0);
-  for (std::size_t i = 1; i < itinerary.visits.size(); ++i) {
-    const auto segment = map.findSegment(itinerary.visits[i - 1].station, itinerary.visits[i].station);
-    if (!segment) return {};
-    s[i] = s[i - 1] + map.segment(*segment).length_m;
-  }
-  return s;
-}
-
-/// The index of the leg that s lies on, [s_begin, s_end) (the last leg for its end).
-std::size_t legIndexAt(const std::vector<localization::PlannedRoute::Leg>& legs, double s) {
-  std::size_t k = 0;
-  while (k + 1 < legs.size() && s >= legs[k].s_end_m) ++k;
-  return k;
-}
+/// A free-driving speed for a piece of the plan that takes no time (rounding).
+constexpr double kInstantSpeed_mps = 1e9;
 
 }  // namespace
 
@@ -51,6 +37,108 @@ const char* toString(MotionMode mode) {
 session::RailPosition MotionState::railPosition(const track::TrackMap& map) const {
   if (station != common::kNoStation) return session::RailPosition::atStation(station);
   return session::RailPosition::onSegmentFrom(map, segment, from, offset_m);
+}
+
+double MotionModel::Trajectory::at(Time t) const {
+  if (t <= knots.front().first) return knots.front().second;
+  if (t >= knots.back().first) return knots.back().second;
+  const auto upper = std::upper_bound(knots.begin(), knots.end(), t,
+                                      [](Time value, const auto& knot) { return value < knot.first; });
+  const auto lower = upper - 1;
+  const double span = upper->first - lower->first;
+  if (span <= 0.0) return upper->second;
+  return lower->second + (t - lower->first) / span * (upper->second - lower->second);
+}
+
+double MotionModel::Trajectory::speedAt(double s_m) const {
+  for (std::size_t k = 0; k + 1 < knots.size(); ++k) {
+    const double ds = knots[k + 1].second - knots[k].second;
+    if (ds <= 0.0 || s_m >= knots[k + 1].second) continue;
+    if (s_m < knots[k].second) break;
+    const double dt = knots[k + 1].first - knots[k].first;
+    return dt > 0.0 ? ds / dt : kInstantSpeed_mps;
+  }
+  return 0.0;
+}
+
+std::optional<MotionModel::Trajectory> MotionModel::trajectoryOf(const timing::Itinerary& itinerary,
+                                                                 std::string& why) const {
+  const auto& visits = itinerary.visits;
+  if (visits.empty()) {
+    why = "the reservation has no visits";
+    return std::nullopt;
+  }
+  const auto name = [&](common::StationIndex i) { return std::to_string(map_->station(i).id); };
+  Trajectory trajectory;
+  trajectory.visit_s_m.assign(visits.size(), 0.0);
+  for (std::size_t i = 0; i < visits.size(); ++i) {
+    if (visits[i].station >= map_->stationCount()) {
+      why = "visit " + std::to_string(i) + " names no station of the track";
+      return std::nullopt;
+    }
+    const bool last = i + 1 == visits.size();
+    if (!std::isfinite(visits[i].t_in) || std::isnan(visits[i].t_out) || visits[i].t_out < visits[i].t_in ||
+        (!last && !std::isfinite(visits[i].t_out)) || (i > 0 && visits[i].t_in < visits[i - 1].t_out)) {
+      why = "the times of visit " + std::to_string(i) + " (station " + name(visits[i].station) + ") go back";
+      return std::nullopt;
+    }
+    if (i == 0) continue;
+    const auto segment = map_->findSegment(visits[i - 1].station, visits[i].station);
+    if (!segment) {
+      why = "stations " + name(visits[i - 1].station) + " and " + name(visits[i].station) + " are not joined";
+      return std::nullopt;
+    }
+    const double s_begin = trajectory.visit_s_m[i - 1];
+    trajectory.visit_s_m[i] = s_begin + map_->segment(*segment).length_m;
+    trajectory.legs.push_back({*segment, visits[i - 1].station, visits[i].station, s_begin, trajectory.visit_s_m[i]});
+  }
+  trajectory.length_m = trajectory.visit_s_m.back();
+
+  const timing::WindowModel model(kinematics_);
+  const double h = 0.5 * (kinematics_.station_zone_m + kinematics_.robot_length_m);
+  auto& knots = trajectory.knots;
+  const auto add = [&](Time t, double s) {
+    // Neither goes back (a window shorter than its pass is rounding).
+    if (!knots.empty()) {
+      t = std::max(t, knots.back().first);
+      s = std::clamp(s, knots.back().second, trajectory.length_m);
+    }
+    knots.emplace_back(t, s);
+  };
+  const auto route = itinerary.route();
+  const std::size_t n = visits.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const timing::Visit& v = visits[i];
+    const double s_i = trajectory.visit_s_m[i];
+    if (n == 1) {
+      add(v.t_in, s_i);
+    } else if (i == 0) {
+      add(v.t_in, s_i);
+      add(std::max(v.t_in, v.t_out - model.startExit()), s_i);
+      add(v.t_out, s_i + h);
+    } else if (i + 1 == n) {
+      add(v.t_in, s_i - h);
+      add(v.t_in + model.goalEntry(), s_i);
+    } else {
+      const double half = 0.5 * model.passDuration(timing::passKindAt(*map_, kinematics_, route, i));
+      add(v.t_in, s_i - h);
+      if (v.t_out - half >= v.t_in + half) {
+        add(v.t_in + half, s_i);
+        add(v.t_out - half, s_i);
+      } else {
+        add(0.5 * (v.t_in + v.t_out), s_i);
+      }
+      add(v.t_out, s_i + h);
+    }
+  }
+  return trajectory;
+}
+
+const MotionModel::Leg& MotionModel::legAt(double s_m) const {
+  const auto& legs = route_->legs;
+  std::size_t k = 0;
+  while (k + 1 < legs.size() && s_m >= legs[k].s_end_m) ++k;
+  return legs[k];
 }
 
 MotionModel::MotionModel(const track::TrackMap& map, const track::Kinematics& kinematics,
@@ -79,9 +167,8 @@ void MotionModel::checkTime(Time t, const char* where) const {
 
 std::optional<common::StationIndex> MotionModel::exactStation() const {
   if (!route_) return start_;
-  const auto& legs = route_->legs();
-  if (legs.empty()) return route_->waypoints().front().station;
-  const auto& leg = legs[legIndexAt(legs, s_)];
+  if (route_->legs.empty()) return itinerary_->visits.front().station;
+  const Leg& leg = legAt(s_);
   if (s_ - leg.s_begin_m <= kSamePoint_m) return leg.from;
   if (leg.s_end_m - s_ <= kSamePoint_m) return leg.to;
   return std::nullopt;
@@ -90,21 +177,28 @@ std::optional<common::StationIndex> MotionModel::exactStation() const {
 std::optional<std::string> MotionModel::setReservation(const timing::Itinerary& itinerary, Time t) {
   checkTime(t, "setReservation");
   advanceTo(t);
-  if (itinerary.empty()) return std::string("the reservation has no visits");
-  std::optional<localization::PlannedRoute> route;
-  try {
-    route.emplace(session::plannedRoute(*map_, timing::WindowModel(kinematics_), itinerary));
-  } catch (const std::exception& error) {
-    return std::string("the reservation is not a drivable route: ") + error.what();
-  }
-  const double expected = route->expectedArcLength(t);
-  const auto along = visitArcLengths(*map_, itinerary);
-  // The arc length of station `station` on the new route nearest to where the plan has the robot.
+  std::string why;
+  auto route = trajectoryOf(itinerary, why);
+  if (!route) return "the reservation is not a drivable route: " + why;
+  const double expected = route->at(t);
+  // The arc length of `station` on the new route nearest to where the plan has the robot.
   const auto atStation = [&](common::StationIndex station) -> std::optional<double> {
     std::optional<double> best;
     for (std::size_t i = 0; i < itinerary.visits.size(); ++i) {
       if (itinerary.visits[i].station != station) continue;
-      if (!best || std::abs(along[i] - expected) < std::abs(*best - expected)) best = along[i];
+      const double s = route->visit_s_m[i];
+      if (!best || std::abs(s - expected) < std::abs(*best - expected)) best = s;
+    }
+    return best;
+  };
+  // The arc length of a point `from_a` metres from station a of `segment` on the new route.
+  const auto onSegment = [&](common::SegmentIndex segment, double from_a) -> std::optional<double> {
+    std::optional<double> best;
+    const track::Segment& track_segment = map_->segment(segment);
+    for (const Leg& leg : route->legs) {
+      if (leg.segment != segment) continue;
+      const double s = leg.s_begin_m + (leg.from == track_segment.a ? from_a : track_segment.length_m - from_a);
+      if (!best || std::abs(s - expected) < std::abs(*best - expected)) best = s;
     }
     return best;
   };
@@ -113,12 +207,11 @@ std::optional<std::string> MotionModel::setReservation(const timing::Itinerary& 
   if (const auto station = exactStation()) {
     s = atStation(*station);
   } else {
-    const auto& leg = route_->legs()[legIndexAt(route_->legs(), s_)];
+    const Leg& leg = legAt(s_);
     const track::Segment& segment = map_->segment(leg.segment);
     const double past = s_ - leg.s_begin_m;
     const double length = leg.s_end_m - leg.s_begin_m;
-    const double from_a = leg.from == segment.a ? past : length - past;
-    s = route->arcLengthOn(leg.segment, std::clamp(from_a / length, 0.0, 1.0), expected);
+    s = onSegment(leg.segment, leg.from == segment.a ? past : length - past);
     const double snap = 0.5 * (kinematics_.station_zone_m + kinematics_.robot_length_m);
     if (!s && past <= snap) s = atStation(leg.from);
     if (!s && length - past <= snap) s = atStation(leg.to);
@@ -143,21 +236,28 @@ void MotionModel::advanceTo(Time t) {
   if (dt == 0.0) return;
   const double s_before = s_;
   const Time drive_from = std::max(time_, delayed_until_);
-  if (route_ && !faulted_ && t > drive_from && !route_->legs().empty()) {
+  if (route_ && !faulted_ && t > drive_from && !route_->legs.empty()) {
     double factor = 1.0;
     if (options_.speed_noise > 0.0) {
       factor = std::clamp(1.0 + options_.speed_noise * noise_(rng_), 0.5, 1.5);
     }
-    // Free driving at the planned speed of each leg (times the noise)...
-    const auto& legs = route_->legs();
+    // Free driving at the planned speed of each piece (times the noise)...
     double s = s_;
     double remaining = t - drive_from;
-    while (remaining > 0.0 && s < route_->length_m()) {
-      const auto& leg = legs[legIndexAt(legs, s)];
-      const double speed = factor * (leg.s_end_m - leg.s_begin_m) / (leg.t_end - leg.t_begin);
-      const double to_end = (leg.s_end_m - s) / speed;
+    while (remaining > 0.0 && s < route_->length_m) {
+      const double speed = factor * route_->speedAt(s);
+      if (speed <= 0.0) break;
+      // The end of this piece: the next knot beyond s.
+      double piece_end = route_->length_m;
+      for (const auto& knot : route_->knots) {
+        if (knot.second > s) {
+          piece_end = knot.second;
+          break;
+        }
+      }
+      const double to_end = (piece_end - s) / speed;
       if (to_end <= remaining) {
-        s = leg.s_end_m;
+        s = piece_end;
         remaining -= to_end;
       } else {
         s += speed * remaining;
@@ -165,7 +265,7 @@ void MotionModel::advanceTo(Time t) {
       }
     }
     // ...but never ahead of the plan (it enters no zone before its window).
-    const double planned = route_->expectedArcLength(t);
+    const double planned = route_->at(t);
     if (s_ < planned) s_ = std::min(s, planned);
   }
   speed_ = (s_ - s_before) / dt;
@@ -209,15 +309,14 @@ MotionState MotionModel::state() const {
   } else {
     state.mode = state.speed_mps > 0.0 ? MotionMode::Driving : MotionMode::Waiting;
   }
-  if (!route_ || route_->legs().empty()) {
+  if (!route_ || route_->legs.empty()) {
     state.station = *exactStation();
     state.point_m = map_->station(state.station).position_m;
     state.arrived = route_.has_value();
   } else {
-    const auto& legs = route_->legs();
-    const auto& leg = legs[legIndexAt(legs, s_)];
-    const double past = std::clamp(s_ - leg.s_begin_m, 0.0, leg.s_end_m - leg.s_begin_m);
+    const Leg& leg = legAt(s_);
     const double length = leg.s_end_m - leg.s_begin_m;
+    const double past = std::clamp(s_ - leg.s_begin_m, 0.0, length);
     const double half_zone = 0.5 * kinematics_.station_zone_m;
     if (past <= half_zone) {
       state.station = leg.from;
@@ -227,10 +326,12 @@ MotionState MotionModel::state() const {
       state.segment = leg.segment;
       state.from = leg.from;
       state.to = leg.to;
-      state.offset_m = past;  // a leg is as long as its segment
+      state.offset_m = past;
     }
-    state.point_m = route_->pointAt(s_);
-    state.arrived = s_ >= route_->length_m() - kSamePoint_m;
+    const common::Point2& a = map_->station(leg.from).position_m;
+    const common::Point2& b = map_->station(leg.to).position_m;
+    state.point_m = a + (past / length) * (b - a);
+    state.arrived = s_ >= route_->length_m - kSamePoint_m;
   }
   if (itinerary_) {
     const auto check = monitor_.checkArcLength(*itinerary_, s_, time_);

@@ -150,10 +150,12 @@ TEST_F(MotionModelTest, AFaultStopsItUntilRepaired) {
   EXPECT_TRUE(robot.state().arrived);
 }
 
-TEST(MotionModelTurn, ATurnPassIsDrivenAtTheTurnTiming) {
+TEST(MotionModelTurn, ItsBodyIsInAZoneExactlyDuringTheWindow) {
   // 0 (0,0) — 1 (5,0) — 3 (5,5) on a 2×2 grid: a 90° turn at 1. Windows:
-  // 0 [0, 1.5], 1 [3.5, 3.5 + t_g], 3 from 5.5 + t_g; centre at 1 at
-  // 3.5 + t_g/2 = 4.5 + π, at 3 at 7 + t_g = 9 + 2π.
+  // 0 [0, 1.5], 1 [3.5, 3.5 + t_g], 3 from 5.5 + t_g. With h = (L_n + L_a)/2
+  // = 1.5 m, the centre is h before 1 at 3.5 s, at 1 from 3.5 + t_g/2 (the
+  // turn at v_g: 1.5 m in t_g/2), h past 1 at 3.5 + t_g, and drives the gaps
+  // at v_s; it is centred at 3 from 7 + t_g on.
   const auto map = gridMap(2, 2);
   const auto k = demoKinematics();
   const auto plan = timed(map, k, 1, {0, 1, 3}, 0.0);
@@ -162,17 +164,27 @@ TEST(MotionModelTurn, ATurnPassIsDrivenAtTheTurnTiming) {
   ASSERT_NEAR(plan.visits[1].t_out, 3.5 + t_g, 1e-12);
   MotionModel robot(map, k, 0, 0.0);
   ASSERT_FALSE(robot.setReservation(plan, 0.0));
-  const double at_1 = 4.5 + M_PI;
-  robot.advanceTo(0.5 * at_1);
-  EXPECT_NEAR(robot.state().arc_length_m, 2.5, 1e-9);
-  EXPECT_NEAR(robot.state().speed_mps, 5.0 / at_1, 1e-9);
-  robot.advanceTo(at_1);
+  robot.advanceTo(1.5);  // the rear leaves 0's zone
+  EXPECT_NEAR(robot.state().arc_length_m, 1.5, 1e-9);
+  robot.advanceTo(2.5);
+  EXPECT_NEAR(robot.state().speed_mps, 1.0, 1e-9);
+  robot.advanceTo(3.5);  // the front enters 1's zone
+  EXPECT_NEAR(robot.state().arc_length_m, 3.5, 1e-9);
+  robot.advanceTo(3.5 + 0.25 * t_g);
+  EXPECT_NEAR(robot.state().arc_length_m, 4.25, 1e-9);
+  EXPECT_NEAR(robot.state().speed_mps, 3.0 / t_g, 1e-9);
   EXPECT_EQ(robot.state().station, 1u);
-  robot.advanceTo(at_1 + 0.5 * (9.0 + 2.0 * M_PI - at_1));
+  robot.advanceTo(3.5 + t_g);  // the rear leaves 1's zone
+  EXPECT_NEAR(robot.state().arc_length_m, 6.5, 1e-9);
+  robot.advanceTo(4.5 + t_g);
   EXPECT_EQ(robot.state().from, 1u);
   EXPECT_EQ(robot.state().to, 3u);
   EXPECT_NEAR(robot.state().offset_m, 2.5, 1e-9);
-  robot.advanceTo(9.0 + 2.0 * M_PI);
+  robot.advanceTo(5.5 + t_g);  // the front enters 3's zone
+  EXPECT_NEAR(robot.state().arc_length_m, 8.5, 1e-9);
+  robot.advanceTo(6.9 + t_g);
+  EXPECT_FALSE(robot.state().arrived);
+  robot.advanceTo(7.0 + t_g);
   EXPECT_TRUE(robot.state().arrived);
 }
 
@@ -180,7 +192,8 @@ TEST_F(MotionModelTest, SpeedNoiseNeverPutsItAheadAndIsReproducible) {
   MotionOptions options;
   options.speed_noise = 0.2;
   options.seed = 7;
-  const auto route = session::plannedRoute(map, timing::WindowModel(k), plan);
+  // On 0-1-2-3 straight passes the plan's centre is at t metres at t seconds.
+  const auto planned = [](double t) { return std::clamp(t, 0.0, 15.0); };
   const auto run = [&](std::uint64_t seed) {
     options.seed = seed;
     MotionModel robot(map, k, 0, 0.0, options);
@@ -191,8 +204,8 @@ TEST_F(MotionModelTest, SpeedNoiseNeverPutsItAheadAndIsReproducible) {
       const double t = 0.1 * step;
       robot.advanceTo(t);
       s.push_back(robot.state().arc_length_m);
-      EXPECT_LE(s.back(), route.expectedArcLength(t) + 1e-9) << t;
-      behind = std::max(behind, route.expectedArcLength(t) - s.back());
+      EXPECT_LE(s.back(), planned(t) + 1e-9) << t;
+      behind = std::max(behind, planned(t) - s.back());
     }
     EXPECT_GT(behind, 0.0);  // slower steps do put it behind
     EXPECT_TRUE(robot.state().arrived);

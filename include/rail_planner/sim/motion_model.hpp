@@ -4,10 +4,11 @@
 #include <optional>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "rail_planner/common/geometry.hpp"
 #include "rail_planner/common/types.hpp"
-#include "rail_planner/localization/planned_route.hpp"
 #include "rail_planner/session/execution_monitor.hpp"
 #include "rail_planner/timing/itinerary.hpp"
 #include "rail_planner/track/kinematics.hpp"
@@ -74,23 +75,31 @@ struct MotionState {
  * How a robot drives its reservation with the Table 1 kinematics: the one
  * motion model that a robot process and a simulator share (no ROS, no LCM).
  *
- * The reservation's motion is session::plannedRoute(): the robot's centre is
- * at a station from t_in + pass/2 to t_out − pass/2 (from t_in to t_out − t_0
- * at the start, from t_in + t_e on at the goal) and drives the segments in
- * between at constant speed (v_s on a straight pass). The robot drives each
- * leg at the planned speed times its speed noise, but never gets ahead of the
- * plan: its arc length s(t) is min(where it would be driving freely, where
- * the plan has it at t). So without noise, delays or faults it follows the
- * plan exactly, stopping where the plan waits; a robot that fell behind
+ * The reservation's motion, as arc length s of the robot's centre along its
+ * route against time, follows its windows exactly (with h = (L_n + L_a) / 2,
+ * the centre's distance from a station when the body touches its zone): at
+ * visit i (station at s_i) the centre is at s_i − h at t_in (front enters),
+ * at s_i from t_in + pass/2 to t_out − pass/2 (the pass without waiting: v_s
+ * straight, v_g in a turn), at s_i + h at t_out (rear leaves), and drives
+ * the gap between zones at v_s; at the start it stands at s_0 until
+ * t_out − t_0, at the goal it is centred from t_in + t_e on. So its body is
+ * in a station's zone exactly during its window there, and on the open
+ * segment exactly during the segment occupancy the validator checks.
+ *
+ * The robot drives each piece at the planned speed times its speed noise, but
+ * never gets ahead of the plan: s(t) = min(where it would be driving freely,
+ * where the plan has it at t). So without noise, delays or faults it follows
+ * the plan exactly, stopping where the plan waits; a robot that fell behind
  * catches up only by cutting the plan's waits short, never by driving faster.
- * An injected delay or a fault stops it where it is.
+ * An injected delay or a fault stops it where it is. Lateness is the
+ * session's execution monitor's verdict on its arc length.
  *
  * A new reservation replaces the old one at the robot's current place: the
  * nearest point of the new route to where the new plan has it then (a route
  * may pass a segment twice); a robot at a station, or near one (its centre
- * within L_n/2 + L_a/2 of it) while the new route does not use its segment, is
- * placed at that station. A reservation whose route does not pass where the
- * robot is gets refused, and the robot keeps the one it drives.
+ * within h of it) while the new route does not use its segment, is placed at
+ * that station. A reservation whose route does not pass where the robot is
+ * gets refused, and the robot keeps the one it drives.
  */
 class MotionModel {
  public:
@@ -172,8 +181,31 @@ class MotionModel {
 
   common::StationIndex start_;
   common::Time time_;
+  /// One driven segment of the route, as arc lengths of the centre.
+  struct Leg {
+    common::SegmentIndex segment = common::kNoSegment;
+    common::StationIndex from = common::kNoStation;
+    common::StationIndex to = common::kNoStation;
+    double s_begin_m = 0.0;
+    double s_end_m = 0.0;
+  };
+  /// The plan's motion: (time, arc length) knots, both non-decreasing.
+  struct Trajectory {
+    std::vector<std::pair<common::Time, double>> knots;
+    std::vector<Leg> legs;
+    std::vector<double> visit_s_m;  ///< arc length of each visit's station
+    double length_m = 0.0;
+    /// Arc length the plan has at t.
+    double at(common::Time t) const;
+    /// The planned speed where the centre is at s (skipping waits), 0 at the end.
+    double speedAt(double s_m) const;
+  };
+  /// @return the trajectory of an itinerary, or why it is not drivable
+  std::optional<Trajectory> trajectoryOf(const timing::Itinerary& itinerary, std::string& why) const;
+  const Leg& legAt(double s_m) const;
+
   std::optional<timing::Itinerary> itinerary_;
-  std::optional<localization::PlannedRoute> route_;
+  std::optional<Trajectory> route_;
   double s_ = 0.0;
   double speed_ = 0.0;
   bool faulted_ = false;
