@@ -47,3 +47,17 @@ add_executable(rail_planner_robot robot_agent_main.cpp)
 target_link_libraries(rail_planner_robot PRIVATE rail_planner_robot_agent CLI11::CLI11)
 rail_planner_set_warnings(rail_planner_robot)
 install(TARGETS rail_planner_robot RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The bridge (rail_planner_lcm_bridge): a ROS node and an LCM peer, built when
+# the ROS side is (its conversions are rail_planner::ros and rail_planner::lcm_bridge).
+if(TARGET rail_planner_ros)
+  add_library(rail_planner_lcm_ros_bridge STATIC bridge_conversions.cpp lcm_bridge.cpp)
+  target_include_directories(rail_planner_lcm_ros_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(rail_planner_lcm_ros_bridge PUBLIC rail_planner::ros rail_planner::lcm_bridge)
+  rail_planner_set_warnings(rail_planner_lcm_ros_bridge)
+  # (the target rail_planner_lcm_bridge is the conversions library)
+  add_executable(rail_planner_lcm_bridge_node lcm_bridge_main.cpp)
+  set_target_properties(rail_planner_lcm_bridge_node PROPERTIES OUTPUT_NAME rail_planner_lcm_bridge)
+  target_link_libraries(rail_planner_lcm_bridge_node PRIVATE rail_planner_lcm_ros_bridge rail_planner::core)
+  rail_planner_set_warnings(rail_planner_lcm_bridge_node)
+endif()

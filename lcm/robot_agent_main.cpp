@@ -84,6 +84,7 @@ int main(int argc, char** argv) {
       const double next = agent.step();
       const double wait_ms = std::clamp((next - unixNow()) * 1000.0, 1.0, 100.0);
       if (lcm.handleTimeout(static_cast<int>(wait_ms)) < 0) {
+        if (g_stop) break;  // the signal interrupted LCM's wait
         std::cerr << "rail_planner_robot: LCM failed\n";
         return 1;
       }

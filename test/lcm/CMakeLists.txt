@@ -59,3 +59,26 @@ else()
   set_tests_properties(lcm_java_interop PROPERTIES SKIP_REGULAR_EXPRESSION "skipped")
 endif()
 set_tests_properties(lcm_java_interop PROPERTIES LABELS "java" TIMEOUT 60)
+
+# ---------------------------------------------------------------------------
+# The robot agent and the bridge as processes.
+if(TARGET rail_planner_lcm_ros_bridge)
+  # The bridge's translations, without a master.
+  rail_planner_add_test(lcm_bridge_test SOURCES bridge_conversions_test.cpp
+    LIBS rail_planner_lcm_ros_bridge)
+endif()
+
+if(TARGET rail_planner_lcm_bridge_node)
+  # The bridge between a real master and udpm://, inside a namespace the test makes.
+  add_executable(lcm_bridge_peer lcm_bridge_peer.cpp)
+  target_link_libraries(lcm_bridge_peer PRIVATE rail_planner_lcm_ros_bridge rail_planner::core GTest::gtest)
+  target_include_directories(lcm_bridge_peer PRIVATE ${PROJECT_SOURCE_DIR}/test)
+  target_compile_definitions(lcm_bridge_peer PRIVATE
+    TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/config" SHARED_DATA_DIR="${RAIL_PLANNER_SHARED_DATA_DIR}")
+  rail_planner_set_warnings(lcm_bridge_peer)
+  add_test(NAME lcm_bridge_round_trip
+    COMMAND ${PROJECT_SOURCE_DIR}/test/netns_run.sh --timeout 90 --
+            ${CMAKE_CURRENT_SOURCE_DIR}/bridge_round_trip.sh $<TARGET_FILE:rail_planner_lcm_bridge_node>
+            $<TARGET_FILE:lcm_bridge_peer> ${PROJECT_SOURCE_DIR}/config/workshop_demo.yaml)
+  set_tests_properties(lcm_bridge_round_trip PROPERTIES LABELS "netns;ros" TIMEOUT 120)
+endif()

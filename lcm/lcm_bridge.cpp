@@ -1,0 +1,85 @@
+// The LCM bridge: reservations out to the robots, states and TDOA cycles in.
+#include "lcm_bridge.hpp"
+
+#include <utility>
+
+#include "bridge_conversions.hpp"
+#include "lcm_channels.hpp"
+#include "node_constants.hpp"
+#include "rail_planner/RobotStatus.h"
+#include "rail_planner/TdoaCycle.h"
+
+namespace rail_planner_lcm {
+
+LcmBridge::LcmBridge(const rail_planner::track::WorkshopConfig& workshop, rail_planner::uwb::AnchorTable anchors,
+                     std::string frame_id, double republish_period_s, ros::NodeHandle& node, lcm::LCM& lcm)
+    : workshop_(&workshop),
+      anchors_(std::move(anchors)),
+      frame_id_(std::move(frame_id)),
+      republish_period_s_(republish_period_s),
+      lcm_(&lcm) {
+  status_pub_ = node.advertise<rail_planner::RobotStatus>(rail_planner_ros::kRobotStatusTopic, 100);
+  tdoa_pub_ = node.advertise<rail_planner::TdoaCycle>(rail_planner_ros::kTdoaTopic, 100);
+  paths_sub_ = node.subscribe(rail_planner_ros::kReservedPathsTopic, 10, &LcmBridge::onReservedPaths, this);
+  lcm.subscribe(kRobotStateChannel, &LcmBridge::onRobotState, this);
+  lcm.subscribe(kTdoaChannel, &LcmBridge::onTdoaCycle, this);
+  next_republish_ = ros::WallTime::now() + ros::WallDuration(republish_period_s_);
+}
+
+void LcmBridge::onReservedPaths(const rail_planner::ReservedPaths::ConstPtr& msg) {
+  const auto converted = reservationsOf(*msg, workshop_->track);
+  for (std::size_t i = 0; i < converted.size(); ++i) {
+    if (!converted[i]) {
+      ++counts_.reservations_dropped;
+      ROS_WARN_STREAM("rail_planner_lcm_bridge: reserved_paths: path " << i << " (robot " << msg->paths[i].robot_id
+                                                                       << ") dropped: " << converted[i].error());
+      continue;
+    }
+    const reservation_t& reservation = *converted[i];
+    lcm_->publish(reservationChannel(reservation.robot_id), &reservation);
+    latest_[reservation.robot_id] = reservation;
+    ++counts_.reservations_sent;
+  }
+}
+
+void LcmBridge::onRobotState(const lcm::ReceiveBuffer* /*buffer*/, const std::string& /*channel*/,
+                             const robot_state_t* msg) {
+  const auto status = robotStatusOf(*msg, workshop_->track);
+  if (!status) {
+    ++counts_.states_dropped;
+    ROS_WARN_STREAM("rail_planner_lcm_bridge: " << kRobotStateChannel << " dropped: " << status.error());
+    return;
+  }
+  status_pub_.publish(*status);
+  ++counts_.states_sent;
+}
+
+void LcmBridge::onTdoaCycle(const lcm::ReceiveBuffer* /*buffer*/, const std::string& /*channel*/,
+                            const tdoa_cycle_t* msg) {
+  const auto cycle = tdoaCycleOf(*msg, anchors_, frame_id_);
+  if (!cycle) {
+    ++counts_.cycles_dropped;
+    ROS_WARN_STREAM("rail_planner_lcm_bridge: " << kTdoaChannel << " dropped: " << cycle.error());
+    return;
+  }
+  tdoa_pub_.publish(*cycle);
+  ++counts_.cycles_sent;
+}
+
+void LcmBridge::republishIfDue() {
+  if (republish_period_s_ <= 0.0 || ros::WallTime::now() < next_republish_) return;
+  next_republish_ = ros::WallTime::now() + ros::WallDuration(republish_period_s_);
+  for (const auto& [robot, reservation] : latest_) {
+    lcm_->publish(reservationChannel(robot), &reservation);
+    ++counts_.reservations_sent;
+  }
+}
+
+bool LcmBridge::spinOnce(int timeout_ms) {
+  if (lcm_->handleTimeout(timeout_ms) < 0) return false;
+  ros::spinOnce();
+  republishIfDue();
+  return true;
+}
+
+}  // namespace rail_planner_lcm
