@@ -106,6 +106,11 @@ void RobotAgent::onReservation(const lcm::ReceiveBuffer* /*buffer*/, const std::
   itinerary.arrival = move(itinerary.arrival);
   const double now = std::max(planNow(), model_.time());
   if (const auto refused = model_.setReservation(itinerary, now)) {
+    if (refused_id_ == plan_id) {  // the same plan again: warned already
+      ++dropped_;
+      return;
+    }
+    refused_id_ = plan_id;
     drop("plan " + std::to_string(plan_id) + ": " + *refused);
     return;
   }

@@ -98,6 +98,7 @@ class RobotAgent {
   std::optional<rail_planner::sim::UwbTag> tag_;
 
   std::optional<std::int64_t> plan_id_;
+  std::optional<std::int64_t> refused_id_;  ///< the last plan it could not take (warned once)
   std::optional<double> first_plan_at_;      ///< plan time its first reservation arrived
   std::optional<double> faulted_at_;
   bool repaired_ = false;

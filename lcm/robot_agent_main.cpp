@@ -30,6 +30,8 @@ double unixNow() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::signal(SIGTERM, onSignal);  // first: a stop during start-up is a clean stop too
+  std::signal(SIGINT, onSignal);
   CLI::App app{"rail_planner_robot: a simulated robot that drives its LCM reservations"};
   rail_planner_lcm::RobotAgentOptions options;
   std::string config_file;
@@ -76,8 +78,6 @@ int main(int argc, char** argv) {
       return 1;
     }
     rail_planner_lcm::RobotAgent agent(workshop, options, lcm, unixNow);
-    std::signal(SIGTERM, onSignal);
-    std::signal(SIGINT, onSignal);
     const double end = duration > 0.0 ? unixNow() + duration : 0.0;
     std::cerr << "[robot " << options.robot << "] up on " << url << "\n";
     while (!g_stop && (end == 0.0 || unixNow() < end)) {

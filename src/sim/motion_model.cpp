@@ -215,6 +215,16 @@ std::optional<std::string> MotionModel::setReservation(const timing::Itinerary& 
     const double snap = 0.5 * (kinematics_.station_zone_m + kinematics_.robot_length_m);
     if (!s && past <= snap) s = atStation(leg.from);
     if (!s && length - past <= snap) s = atStation(leg.to);
+    if (!s && itinerary.visits.front().station == leg.to) {
+      // Planned from the station it is driving into (as the coordinator
+      // positions a robot on a segment): it drives there at v_s first, due
+      // centred there at the first visit's t_in.
+      const double to_go = length - past;
+      route->legs.insert(route->legs.begin(), Leg{leg.segment, leg.from, leg.to, -length, 0.0});
+      route->knots.insert(route->knots.begin(),
+                          {itinerary.visits.front().t_in - to_go / kinematics_.straight_speed_mps, -to_go});
+      s = -to_go;
+    }
   }
   if (!s) {
     const MotionState here = state();

@@ -82,3 +82,13 @@ if(TARGET rail_planner_lcm_bridge_node)
             $<TARGET_FILE:lcm_bridge_peer> ${PROJECT_SOURCE_DIR}/config/workshop_demo.yaml)
   set_tests_properties(lcm_bridge_round_trip PROPERTIES LABELS "netns;ros" TIMEOUT 120)
 endif()
+
+# Robot agents as processes on udpm://, a planner stand-in judging their reports.
+add_executable(lcm_fleet_check lcm_fleet_check.cpp)
+target_link_libraries(lcm_fleet_check PRIVATE rail_planner::lcm_bridge rail_planner::core GTest::gtest)
+rail_planner_set_warnings(lcm_fleet_check)
+add_test(NAME lcm_fleet_run
+  COMMAND ${PROJECT_SOURCE_DIR}/test/netns_run.sh --timeout 110 --
+          ${CMAKE_CURRENT_SOURCE_DIR}/fleet_run.sh $<TARGET_FILE:rail_planner_robot> $<TARGET_FILE:lcm_fleet_check>
+          ${PROJECT_SOURCE_DIR}/config/workshop_demo.yaml ${CMAKE_CURRENT_SOURCE_DIR}/fleet_requests.yaml)
+set_tests_properties(lcm_fleet_run PROPERTIES LABELS "netns" TIMEOUT 150)

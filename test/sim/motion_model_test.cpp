@@ -229,6 +229,28 @@ TEST_F(MotionModelTest, ANewReservationTakesOverWhereTheRobotIs) {
   EXPECT_EQ(robot.reservation()->visits.front().station, 1u);
 }
 
+TEST_F(MotionModelTest, OnASegmentItTakesARouteFromTheStationItDrivesInto) {
+  MotionModel robot(map, k, 0, 0.0);
+  ASSERT_FALSE(robot.setReservation(plan, 0.0));
+  robot.advanceTo(7.5);  // 2.5 m past 1 towards 2
+  // Planned from 2 as if it stood there from 9 s (t_0 = 1.5: it leaves at
+  // once): it drives the 2.5 m at v_s first, 1 s behind that plan.
+  const auto from_2 = timed(map, k, 1, {2, 3}, 9.0);
+  ASSERT_FALSE(robot.setReservation(from_2, 7.5));
+  EXPECT_DOUBLE_EQ(robot.state().arc_length_m, -2.5);
+  EXPECT_EQ(robot.state().from, 1u);
+  EXPECT_EQ(robot.state().to, 2u);
+  EXPECT_DOUBLE_EQ(robot.state().offset_m, 2.5);
+  robot.advanceTo(10.0);
+  EXPECT_NEAR(robot.state().arc_length_m, 0.0, 1e-9);
+  EXPECT_EQ(robot.state().station, 2u);
+  robot.advanceTo(12.0);
+  EXPECT_NEAR(robot.state().arc_length_m, 2.0, 1e-9);  // the plan has 3 m
+  EXPECT_EQ(robot.state().from, 2u);
+  robot.advanceTo(20.0);
+  EXPECT_TRUE(robot.state().arrived);
+}
+
 TEST_F(MotionModelTest, ARouteThatDoesNotPassTheRobotIsRefused) {
   MotionModel robot(map, k, 0, 0.0);
   ASSERT_FALSE(robot.setReservation(plan, 0.0));

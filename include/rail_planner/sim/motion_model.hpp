@@ -98,8 +98,11 @@ struct MotionState {
  * nearest point of the new route to where the new plan has it then (a route
  * may pass a segment twice); a robot at a station, or near one (its centre
  * within h of it) while the new route does not use its segment, is placed at
- * that station. A reservation whose route does not pass where the robot is
- * gets refused, and the robot keeps the one it drives.
+ * that station. A robot on a segment whose new route starts at the station it
+ * is driving into (the coordinator plans a robot from there) drives there at
+ * v_s first, due centred there at the first visit's t_in. A reservation whose
+ * route does not pass where the robot is gets refused, and the robot keeps
+ * the one it drives.
  */
 class MotionModel {
  public:
