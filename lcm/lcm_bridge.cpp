@@ -18,16 +18,22 @@ LcmBridge::LcmBridge(const rail_planner::track::WorkshopConfig& workshop, rail_p
       frame_id_(std::move(frame_id)),
       republish_period_s_(republish_period_s),
       lcm_(&lcm) {
-  status_pub_ = node.advertise<rail_planner::RobotStatus>(rail_planner_ros::kRobotStatusTopic, 100);
-  tdoa_pub_ = node.advertise<rail_planner::TdoaCycle>(rail_planner_ros::kTdoaTopic, 100);
+  status_pub_ = node.advertise<rail_planner::RobotStatus>(rail_planner_ros::kRobotStatusTopic, 1000);
+  tdoa_pub_ = node.advertise<rail_planner::TdoaCycle>(rail_planner_ros::kTdoaTopic, 1000);
   paths_sub_ = node.subscribe(rail_planner_ros::kReservedPathsTopic, 10, &LcmBridge::onReservedPaths, this);
   lcm.subscribe(kRobotStateChannel, &LcmBridge::onRobotState, this);
   lcm.subscribe(kTdoaChannel, &LcmBridge::onTdoaCycle, this);
   next_republish_ = ros::WallTime::now() + ros::WallDuration(republish_period_s_);
 }
 
+BridgeCounts LcmBridge::counts() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return counts_;
+}
+
 void LcmBridge::onReservedPaths(const rail_planner::ReservedPaths::ConstPtr& msg) {
   const auto converted = reservationsOf(*msg, workshop_->track);
+  const std::lock_guard<std::mutex> lock(mutex_);
   for (std::size_t i = 0; i < converted.size(); ++i) {
     if (!converted[i]) {
       ++counts_.reservations_dropped;
@@ -45,6 +51,7 @@ void LcmBridge::onReservedPaths(const rail_planner::ReservedPaths::ConstPtr& msg
 void LcmBridge::onRobotState(const lcm::ReceiveBuffer* /*buffer*/, const std::string& /*channel*/,
                              const robot_state_t* msg) {
   const auto status = robotStatusOf(*msg, workshop_->track);
+  const std::lock_guard<std::mutex> lock(mutex_);
   if (!status) {
     ++counts_.states_dropped;
     ROS_WARN_STREAM("rail_planner_lcm_bridge: " << kRobotStateChannel << " dropped: " << status.error());
@@ -57,6 +64,7 @@ void LcmBridge::onRobotState(const lcm::ReceiveBuffer* /*buffer*/, const std::st
 void LcmBridge::onTdoaCycle(const lcm::ReceiveBuffer* /*buffer*/, const std::string& /*channel*/,
                             const tdoa_cycle_t* msg) {
   const auto cycle = tdoaCycleOf(*msg, anchors_, frame_id_);
+  const std::lock_guard<std::mutex> lock(mutex_);
   if (!cycle) {
     ++counts_.cycles_dropped;
     ROS_WARN_STREAM("rail_planner_lcm_bridge: " << kTdoaChannel << " dropped: " << cycle.error());
@@ -69,6 +77,7 @@ void LcmBridge::onTdoaCycle(const lcm::ReceiveBuffer* /*buffer*/, const std::str
 void LcmBridge::republishIfDue() {
   if (republish_period_s_ <= 0.0 || ros::WallTime::now() < next_republish_) return;
   next_republish_ = ros::WallTime::now() + ros::WallDuration(republish_period_s_);
+  const std::lock_guard<std::mutex> lock(mutex_);
   for (const auto& [robot, reservation] : latest_) {
     lcm_->publish(reservationChannel(robot), &reservation);
     ++counts_.reservations_sent;
@@ -77,7 +86,6 @@ void LcmBridge::republishIfDue() {
 
 bool LcmBridge::spinOnce(int timeout_ms) {
   if (lcm_->handleTimeout(timeout_ms) < 0) return false;
-  ros::spinOnce();
   republishIfDue();
   return true;
 }

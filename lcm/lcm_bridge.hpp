@@ -1,6 +1,7 @@
 #pragma once
 
 #include <map>
+#include <mutex>
 #include <string>
 
 #include <lcm/lcm-cpp.hpp>
@@ -52,11 +53,15 @@ class LcmBridge {
   LcmBridge(const rail_planner::track::WorkshopConfig& workshop, rail_planner::uwb::AnchorTable anchors,
             std::string frame_id, double republish_period_s, ros::NodeHandle& node, lcm::LCM& lcm);
 
-  /// Handles what has arrived on both sides, waiting up to `timeout_ms` for LCM.
+  /// Handles what has arrived on LCM, waiting up to `timeout_ms`, and
+  /// republishes when due. ROS callbacks run on the caller's spinner (the
+  /// bridge's main runs a ros::AsyncSpinner, so that neither side waits for
+  /// the other); the bridge's state is guarded for that.
   /// @return false when LCM failed
   bool spinOnce(int timeout_ms);
 
-  const BridgeCounts& counts() const { return counts_; }
+  /// @return a copy of the counts so far
+  BridgeCounts counts() const;
 
   void onReservedPaths(const rail_planner::ReservedPaths::ConstPtr& msg);
   void onRobotState(const lcm::ReceiveBuffer* buffer, const std::string& channel, const robot_state_t* msg);
@@ -76,6 +81,7 @@ class LcmBridge {
   std::map<rail_planner::common::RobotId, reservation_t> latest_;
   ros::WallTime next_republish_;
   BridgeCounts counts_;
+  mutable std::mutex mutex_;  ///< latest_, counts_ (ROS callbacks run on a spinner thread)
 };
 
 }  // namespace rail_planner_lcm

@@ -46,14 +46,17 @@ int main(int argc, char** argv) {
     }
     rail_planner_lcm::LcmBridge bridge(workshop, std::move(anchors), frame_id, republish_period_s, node, lcm);
     ROS_INFO_STREAM("rail_planner_lcm_bridge: " << workshop.name << " on " << url);
+    ros::AsyncSpinner spinner(1);  // ROS callbacks on their own thread: neither side polls the other
+    spinner.start();
     while (!g_stop && ros::ok()) {
-      if (!bridge.spinOnce(10)) {
+      if (!bridge.spinOnce(100)) {
         if (g_stop) break;  // the signal interrupted LCM's wait
         ROS_FATAL("rail_planner_lcm_bridge: LCM failed");
         return 1;
       }
     }
-    const auto& c = bridge.counts();
+    spinner.stop();
+    const auto c = bridge.counts();
     ROS_INFO_STREAM("rail_planner_lcm_bridge: stopped; sent " << c.reservations_sent << " reservations, "
                                                               << c.states_sent << " states, " << c.cycles_sent
                                                               << " cycles; dropped " << c.reservations_dropped << ", "
