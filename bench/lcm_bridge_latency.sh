@@ -27,9 +27,14 @@ for _ in $(seq 1 100); do
 done
 setsid "$bin/rail_planner_lcm_bridge" _config_file:="$config" _lcm_url:="$url" >"$work/bridge.log" 2>&1 &
 pids+=($!)
+setsid "$bin/lcm_bridge_latency" planner "$config" "$robots" >"$work/planner.log" 2>&1 &
+pids+=($!)
 status=0
-"$bin/lcm_bridge_latency" "$url" "$config" "$robots" "$samples" || status=$?
+"$bin/lcm_bridge_latency" robots "$url" "$config" "$robots" "$samples" || status=$?
 stop
 pids=()
 grep "stopped" "$work/bridge.log" || true
+tail -1 "$work/planner.log"
+# UDP datagrams the namespace dropped for full receive buffers (RcvbufErrors).
+awk '/^Udp:/ { if (!h) { split($0, n); h = 1 } else { split($0, v); for (i = 2; i <= NF; i++) if (n[i] == "RcvbufErrors") print "udp receive buffer drops:", v[i] } }' /proc/net/snmp
 exit "$status"

@@ -20,7 +20,8 @@ LcmBridge::LcmBridge(const rail_planner::track::WorkshopConfig& workshop, rail_p
       lcm_(&lcm) {
   status_pub_ = node.advertise<rail_planner::RobotStatus>(rail_planner_ros::kRobotStatusTopic, 1000);
   tdoa_pub_ = node.advertise<rail_planner::TdoaCycle>(rail_planner_ros::kTdoaTopic, 1000);
-  paths_sub_ = node.subscribe(rail_planner_ros::kReservedPathsTopic, 10, &LcmBridge::onReservedPaths, this);
+  paths_sub_ = node.subscribe(rail_planner_ros::kReservedPathsTopic, 10, &LcmBridge::onReservedPaths, this,
+                              ros::TransportHints().tcpNoDelay());  // no Nagle delay on the way to the robots
   lcm.subscribe(kRobotStateChannel, &LcmBridge::onRobotState, this);
   lcm.subscribe(kTdoaChannel, &LcmBridge::onTdoaCycle, this);
   next_republish_ = ros::WallTime::now() + ros::WallDuration(republish_period_s_);
