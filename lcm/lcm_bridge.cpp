@@ -12,11 +12,13 @@
 namespace rail_planner_lcm {
 
 LcmBridge::LcmBridge(const rail_planner::track::WorkshopConfig& workshop, rail_planner::uwb::AnchorTable anchors,
-                     std::string frame_id, double republish_period_s, ros::NodeHandle& node, lcm::LCM& lcm)
+                     std::string frame_id, double republish_period_s, double heartbeat_rate_hz,
+                     ros::NodeHandle& node, lcm::LCM& lcm)
     : workshop_(&workshop),
       anchors_(std::move(anchors)),
       frame_id_(std::move(frame_id)),
       republish_period_s_(republish_period_s),
+      heartbeat_rate_hz_(heartbeat_rate_hz),
       lcm_(&lcm) {
   status_pub_ = node.advertise<rail_planner::RobotStatus>(rail_planner_ros::kRobotStatusTopic, 1000);
   tdoa_pub_ = node.advertise<rail_planner::TdoaCycle>(rail_planner_ros::kTdoaTopic, 1000);
@@ -43,6 +45,11 @@ void LcmBridge::onReservedPaths(const rail_planner::ReservedPaths::ConstPtr& msg
       continue;
     }
     const reservation_t& reservation = *converted[i];
+    const auto known = latest_.find(reservation.robot_id);
+    if (known != latest_.end() && known->second.plan_id == reservation.plan_id) {
+      ++counts_.reservations_unchanged;  // the robot drives it already; the republish covers a lost one
+      continue;
+    }
     lcm_->publish(reservationChannel(reservation.robot_id), &reservation);
     latest_[reservation.robot_id] = reservation;
     ++counts_.reservations_sent;
@@ -51,8 +58,16 @@ void LcmBridge::onReservedPaths(const rail_planner::ReservedPaths::ConstPtr& msg
 
 void LcmBridge::onRobotState(const lcm::ReceiveBuffer* /*buffer*/, const std::string& /*channel*/,
                              const robot_state_t* msg) {
-  const auto status = robotStatusOf(*msg, workshop_->track);
   const std::lock_guard<std::mutex> lock(mutex_);
+  if (heartbeat_rate_hz_ > 0.0 && msg->status == robot_state_t::OK) {
+    const auto last = last_heartbeat_utime_.find(msg->robot_id);
+    if (last != last_heartbeat_utime_.end() && msg->utime >= last->second &&
+        static_cast<double>(msg->utime - last->second) < 1e6 / heartbeat_rate_hz_) {
+      ++counts_.heartbeats_skipped;
+      return;
+    }
+  }
+  const auto status = robotStatusOf(*msg, workshop_->track);
   if (!status) {
     ++counts_.states_dropped;
     ROS_WARN_STREAM("rail_planner_lcm_bridge: " << kRobotStateChannel << " dropped: " << status.error());
@@ -60,6 +75,7 @@ void LcmBridge::onRobotState(const lcm::ReceiveBuffer* /*buffer*/, const std::st
   }
   status_pub_.publish(*status);
   ++counts_.states_sent;
+  if (msg->status == robot_state_t::OK) last_heartbeat_utime_[msg->robot_id] = msg->utime;
 }
 
 void LcmBridge::onTdoaCycle(const lcm::ReceiveBuffer* /*buffer*/, const std::string& /*channel*/,

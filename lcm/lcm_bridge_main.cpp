@@ -1,8 +1,9 @@
 // rail_planner_lcm_bridge: the node's ROS topics <-> the robots' LCM channels.
 //   rosrun rail_planner rail_planner_lcm_bridge _config_file:=WORKSHOP.yaml [_lcm_url:=URL]
-//       [_anchors_file:=CSV] [_frame_id:=map] [_republish_period_s:=1.0]
+//       [_anchors_file:=CSV] [_frame_id:=map] [_republish_period_s:=1.0] [_heartbeat_rate_hz:=0]
 // Stops cleanly on SIGTERM or SIGINT.
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <exception>
 #include <string>
@@ -31,6 +32,12 @@ int main(int argc, char** argv) {
   const auto anchors_file = params.param<std::string>("anchors_file", "");
   const auto frame_id = params.param<std::string>("frame_id", "map");
   const auto republish_period_s = params.param<double>("republish_period_s", 1.0);
+  const auto heartbeat_rate_hz = params.param<double>("heartbeat_rate_hz", 0.0);
+  if (!(std::isfinite(republish_period_s) && republish_period_s >= 0.0) ||
+      !(std::isfinite(heartbeat_rate_hz) && heartbeat_rate_hz >= 0.0)) {
+    ROS_FATAL("rail_planner_lcm_bridge: ~republish_period_s and ~heartbeat_rate_hz must be finite and >= 0");
+    return 1;
+  }
   if (config_file.empty()) {
     ROS_FATAL("rail_planner_lcm_bridge: ~config_file (the workshop YAML) is required");
     return 1;
@@ -44,7 +51,7 @@ int main(int argc, char** argv) {
       ROS_FATAL_STREAM("rail_planner_lcm_bridge: LCM cannot start on " << url);
       return 1;
     }
-    rail_planner_lcm::LcmBridge bridge(workshop, std::move(anchors), frame_id, republish_period_s, node, lcm);
+    rail_planner_lcm::LcmBridge bridge(workshop, std::move(anchors), frame_id, republish_period_s, heartbeat_rate_hz, node, lcm);
     ROS_INFO_STREAM("rail_planner_lcm_bridge: " << workshop.name << " on " << url);
     ros::AsyncSpinner spinner(1);  // ROS callbacks on their own thread: neither side polls the other
     spinner.start();
@@ -58,7 +65,9 @@ int main(int argc, char** argv) {
     spinner.stop();
     const auto c = bridge.counts();
     ROS_INFO_STREAM("rail_planner_lcm_bridge: stopped; sent " << c.reservations_sent << " reservations, "
-                                                              << c.states_sent << " states, " << c.cycles_sent
+                                                              << c.states_sent << " states ("
+                                                              << c.heartbeats_skipped << " heartbeats skipped), "
+                                                              << c.cycles_sent
                                                               << " cycles; dropped " << c.reservations_dropped << ", "
                                                               << c.states_dropped << ", " << c.cycles_dropped);
     ros::shutdown();
