@@ -167,7 +167,7 @@ int main(int argc, char** argv) {
   lcm::LCM lcm(url);
   Probe probe;
   lcm.subscribe(rail_planner_lcm::kReservationChannelPattern, &Probe::onReservation, &probe);
-  // Until the bridge and the stand-in are connected: the first reservations arrive.
+  // Warm-up, until the bridge and the stand-in are connected: the first reservations arrive.
   const auto warm_up_end = Clock::now() + std::chrono::seconds(20);
   probe.robot = 1;
   probe.baseline = 0;
@@ -179,6 +179,29 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::this_thread::sleep_for(std::chrono::seconds(1));  // the traffic settles
+  // And until the way back is connected too: robot 1's LATE raises its plan.
+  const auto lateOf = [&](int r, double epoch) {
+    rail_planner_adapters::RobotReport late;
+    late.robot = r;
+    late.condition = rail_planner_adapters::RobotCondition::Late;
+    late.position.kind = rail_planner_adapters::RailPosition::Kind::AtStation;
+    late.position.station = stationOf(r);
+    late.delay_s = 3.0;
+    late.time = unixNow() - epoch;
+    return rail_planner_lcm::toLcm(late, map, epoch).value();
+  };
+  while (probe.newest_plan[1] < 2 && Clock::now() < warm_up_end + std::chrono::seconds(10)) {
+    const auto msg = lateOf(1, std::floor(unixNow()));
+    lcm.publish(rail_planner_lcm::kRobotStateChannel, &msg);
+    const auto next = Clock::now() + std::chrono::milliseconds(200);
+    while (Clock::now() < next) lcm.handleTimeout(10);
+  }
+  if (probe.newest_plan[1] < 2) {
+    std::fprintf(stderr, "lcm_bridge_latency: no LATE came back as a reservation\n");
+    stop = true;
+    fleet.join();
+    return 1;
+  }
 
   std::vector<double> latency_ms;
   int lost = 0;
@@ -193,14 +216,7 @@ int main(int argc, char** argv) {
     probe.robot = r;
     probe.baseline = probe.newest_plan[r];
     probe.arrived.reset();
-    rail_planner_adapters::RobotReport late;
-    late.robot = r;
-    late.condition = rail_planner_adapters::RobotCondition::Late;
-    late.position.kind = rail_planner_adapters::RailPosition::Kind::AtStation;
-    late.position.station = stationOf(r);
-    late.delay_s = 3.0;
-    late.time = unixNow() - epoch;
-    const auto msg = rail_planner_lcm::toLcm(late, map, epoch).value();
+    const auto msg = lateOf(r, epoch);
     const auto sent = Clock::now();
     lcm.publish(rail_planner_lcm::kRobotStateChannel, &msg);
     const auto give_up = sent + std::chrono::seconds(2);
