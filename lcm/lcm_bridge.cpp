@@ -46,7 +46,8 @@ void LcmBridge::onReservedPaths(const rail_planner::ReservedPaths::ConstPtr& msg
     }
     const reservation_t& reservation = *converted[i];
     const auto known = latest_.find(reservation.robot_id);
-    if (known != latest_.end() && known->second.plan_id == reservation.plan_id) {
+    if (known != latest_.end() && known->second.plan_id == reservation.plan_id &&
+        known->second.valid_until_utime == reservation.valid_until_utime) {
       ++counts_.reservations_unchanged;  // the robot drives it already; the republish covers a lost one
       continue;
     }

@@ -21,7 +21,7 @@ namespace rail_planner_lcm {
 struct BridgeCounts {
   int reservations_sent = 0;     ///< reservation_t published (republications included)
   int reservations_dropped = 0;  ///< paths that did not convert
-  int reservations_unchanged = 0;  ///< paths with the plan_id sent last (not sent again at once)
+  int reservations_unchanged = 0;  ///< paths as sent last (plan_id, valid_until): not sent again at once
   int states_sent = 0;           ///< RobotStatus published
   int states_dropped = 0;
   int heartbeats_skipped = 0;    ///< OK states not forwarded (heartbeat_rate_hz)
@@ -33,8 +33,9 @@ struct BridgeCounts {
  * The LCM bridge (rail_planner_lcm_bridge): the node's ROS topics on one side,
  * the robots' LCM channels on the other.
  *  - ROS `reserved_paths` (ReservedPaths) → one reservation_t per robot on
- *    RAIL_PLANNER_RESERVATION_<id>, for each robot whose plan_id changed (the
- *    node republishes every path on each change); the latest of each robot
+ *    RAIL_PLANNER_RESERVATION_<id>, for each robot whose plan_id or
+ *    valid_until changed (the node republishes every path on each change and
+ *    roll); the latest of each robot
  *    is sent again every republish period, for robots that started late or
  *    lost one (a robot ignores a plan_id it drives already).
  *  - LCM RAIL_PLANNER_STATE (robot_state_t) → ROS `robots/status` (RobotStatus):

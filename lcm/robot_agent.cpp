@@ -117,8 +117,12 @@ void RobotAgent::onReservation(const lcm::ReceiveBuffer* /*buffer*/, const std::
   plan_id_ = plan_id;
   ++taken_;
   if (!first_plan_at_) first_plan_at_ = now;
-  was_late_ = false;
-  late_reported_s_ = 0.0;
+  // Late against the new plan too: the planner knows that delay already (it
+  // planned from our last report); report again only when it grows by
+  // another tolerance, not once per plan (that would replan in a loop).
+  const auto s = model_.state();
+  was_late_ = s.late;
+  late_reported_s_ = s.late ? s.delay_s : 0.0;
   std::cerr << "[robot " << options_.robot << "] drives plan " << plan_id << " (" << itinerary.visits.size()
             << " visits)\n";
 }

@@ -36,7 +36,8 @@ struct RobotAgentOptions {
  * RAIL_PLANNER_RESERVATION_<id>, drives them with sim::MotionModel on the
  * wall clock and publishes robot_state_t on RAIL_PLANNER_STATE (OK with its
  * position at the state rate; LATE when behind its windows beyond the late
- * tolerance, again each time the delay grew by another tolerance; FAULT the
+ * tolerance, again each time the delay grew by another tolerance (also
+ * across a new plan that does not absorb it); FAULT the
  * moment it breaks down, then nothing until CLEARED when repaired) and
  * simulated tdoa_cycle_t on RAIL_PLANNER_TDOA while it is not broken down.
  *
