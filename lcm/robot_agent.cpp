@@ -135,7 +135,11 @@ void RobotAgent::publishState(int condition, double delay_s) {
                      : condition == wire::kConditionCleared ? rail_planner_adapters::RobotCondition::Cleared
                      : condition == wire::kConditionLate    ? rail_planner_adapters::RobotCondition::Late
                                                             : rail_planner_adapters::RobotCondition::Ok;
-  if (s.station != rail_planner::common::kNoStation) {
+  if (!s.on_route && condition == wire::kConditionOk) {
+    // Driving into the station its plan starts at: the planner places it by
+    // that plan (a segment off the plan's route would be refused).
+    report.position.kind = rail_planner_adapters::RailPosition::Kind::Unknown;
+  } else if (s.station != rail_planner::common::kNoStation) {
     report.position.kind = rail_planner_adapters::RailPosition::Kind::AtStation;
     report.position.station = s.station;
   } else {
@@ -201,7 +205,7 @@ double RobotAgent::step() {
   if (now >= next_state_) {
     const auto s = model_.state();
     const double tolerance = options_.motion.late_tolerance_s;
-    if (s.late && (!was_late_ || s.delay_s >= late_reported_s_ + tolerance)) {
+    if (s.late && s.on_route && (!was_late_ || s.delay_s >= late_reported_s_ + tolerance)) {
       publishState(wire::kConditionLate, s.delay_s);
       late_reported_s_ = s.delay_s;
       std::cerr << "[robot " << options_.robot << "] late by " << s.delay_s << " s\n";

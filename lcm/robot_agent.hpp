@@ -40,6 +40,9 @@ struct RobotAgentOptions {
  * across a new plan that does not absorb it); FAULT the
  * moment it breaks down, then nothing until CLEARED when repaired) and
  * simulated tdoa_cycle_t on RAIL_PLANNER_TDOA while it is not broken down.
+ * While it drives into the station a new plan starts at (the coordinator
+ * plans a moving robot from there), its OK states say LOCATION_UNKNOWN (the
+ * planner places it by that plan: its segment is not on the plan's route).
  *
  * Reservation times are absolute (utime), so the robot needs no planner
  * epoch: each message is read with an epoch no later than its own earliest

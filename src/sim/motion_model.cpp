@@ -342,6 +342,7 @@ MotionState MotionModel::state() const {
     const common::Point2& b = map_->station(leg.to).position_m;
     state.point_m = a + (past / length) * (b - a);
     state.arrived = s_ >= route_->length_m - kSamePoint_m;
+    state.on_route = s_ >= -kSamePoint_m;
   }
   if (itinerary_) {
     const auto check = monitor_.checkArcLength(*itinerary_, s_, time_);

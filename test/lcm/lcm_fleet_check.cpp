@@ -43,6 +43,7 @@ double unixNow() {
 std::set<rp::common::StationIndex> zonesOf(const RobotReport& r, const rp::track::WorkshopConfig& w) {
   if (r.position.kind == RailPosition::Kind::AtStation) return {r.position.station};
   std::set<rp::common::StationIndex> zones;
+  if (r.position.kind != RailPosition::Kind::OnSegment) return zones;  // not stated (driving into a plan's start)
   const double half_body = 0.5 * w.kinematics.robot_length_m;
   const double half_zone = 0.5 * w.kinematics.station_zone_m;
   const double length = w.track.segment(r.position.segment).length_m;
@@ -173,6 +174,7 @@ class Planner {
     for (const auto& [robot, reports] : reports_) {
       if (faults_.count(robot)) continue;
       for (const auto& r : reports) {
+        ASSERT_NE(r.position.kind, RailPosition::Kind::Unknown) << "robot " << robot << " at " << r.time;
         const auto& plan = planAt(robot, r.time);
         const auto position = r.position.kind == RailPosition::Kind::AtStation
                                   ? rp::session::RailPosition::atStation(r.position.station)

@@ -238,12 +238,14 @@ TEST_F(MotionModelTest, OnASegmentItTakesARouteFromTheStationItDrivesInto) {
   const auto from_2 = timed(map, k, 1, {2, 3}, 9.0);
   ASSERT_FALSE(robot.setReservation(from_2, 7.5));
   EXPECT_DOUBLE_EQ(robot.state().arc_length_m, -2.5);
+  EXPECT_FALSE(robot.state().on_route);
   EXPECT_EQ(robot.state().from, 1u);
   EXPECT_EQ(robot.state().to, 2u);
   EXPECT_DOUBLE_EQ(robot.state().offset_m, 2.5);
   robot.advanceTo(10.0);
   EXPECT_NEAR(robot.state().arc_length_m, 0.0, 1e-9);
   EXPECT_EQ(robot.state().station, 2u);
+  EXPECT_TRUE(robot.state().on_route);
   robot.advanceTo(12.0);
   EXPECT_NEAR(robot.state().arc_length_m, 2.0, 1e-9);  // the plan has 3 m
   EXPECT_EQ(robot.state().from, 2u);

@@ -64,6 +64,9 @@ struct MotionState {
   bool late = false;
   /// It is at the end of its reservation's route.
   bool arrived = false;
+  /// False while it drives into the first station of a reservation that
+  /// starts there (its segment is not on the reservation's route).
+  bool on_route = true;
 
   /// The position in the session's form (a station, or a segment and an offset from its station a).
   /// @param map the track the state was made on
