@@ -20,6 +20,16 @@ std::optional<StationKind> stationKindFromString(const std::string& text) {
   return std::nullopt;
 }
 
+const char* toString(SegmentDirection direction) {
+  return direction == SegmentDirection::Forward ? "forward" : "both";
+}
+
+std::optional<SegmentDirection> segmentDirectionFromString(const std::string& text) {
+  if (text == "both") return SegmentDirection::Both;
+  if (text == "forward") return SegmentDirection::Forward;
+  return std::nullopt;
+}
+
 common::StationIndex Segment::otherEnd(common::StationIndex s) const {
   if (s == a) return b;
   if (s == b) return a;

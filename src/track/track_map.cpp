@@ -25,7 +25,8 @@ StationIndex TrackMap::addStation(const Station& station) {
   return index;
 }
 
-SegmentIndex TrackMap::addSegment(StationIndex a, StationIndex b, std::optional<double> length_m) {
+SegmentIndex TrackMap::addSegment(StationIndex a, StationIndex b, std::optional<double> length_m,
+                                  SegmentDirection direction) {
   if (a >= stations_.size() || b >= stations_.size()) {
     throw std::out_of_range("[TrackMap::addSegment] station index out of range");
   }
@@ -47,9 +48,11 @@ SegmentIndex TrackMap::addSegment(StationIndex a, StationIndex b, std::optional<
     throw std::invalid_argument(message.str());
   }
   const auto index = static_cast<SegmentIndex>(segments_.size());
-  segments_.push_back(Segment{a, b, length});
-  adjacency_[a].push_back(Adjacent{index, b});
-  adjacency_[b].push_back(Adjacent{index, a});
+  const bool two_way = direction == SegmentDirection::Both;
+  segments_.push_back(Segment{a, b, length, direction});
+  adjacency_[a].push_back(Adjacent{index, b, true});
+  adjacency_[b].push_back(Adjacent{index, a, two_way});
+  if (!two_way) ++one_way_count_;
   return index;
 }
 
@@ -87,6 +90,14 @@ std::optional<SegmentIndex> TrackMap::findSegment(StationIndex a, StationIndex b
     if (adjacent.station == b) return adjacent.segment;
   }
   return std::nullopt;
+}
+
+bool TrackMap::canDrive(StationIndex from, StationIndex to) const {
+  if (from >= adjacency_.size()) return false;
+  for (const Adjacent& adjacent : adjacency_[from]) {
+    if (adjacent.station == to) return adjacent.drivable;
+  }
+  return false;
 }
 
 double TrackMap::headingChangeDeg(StationIndex prev, StationIndex via, StationIndex next) const {

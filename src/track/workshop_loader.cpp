@@ -172,7 +172,7 @@ void readExplicitTrack(Reader& reader, const Fields& track, const std::optional<
       const YAML::Node& item = (*segments)[i];
       const std::string path = indexed(track.pathOf("segments"), i);
       const std::optional<Fields> fields = reader.fields(
-          item, track.find("segments")->valueMark(), path, {"from", "to"}, {"length_m"});
+          item, track.find("segments")->valueMark(), path, {"from", "to"}, {"length_m", "direction"});
       if (!fields) continue;
       const std::size_t item_before = reader.problemCount();
       const auto from = reader.integer<common::StationId>(*fields, "from");
@@ -184,6 +184,19 @@ void readExplicitTrack(Reader& reader, const Fields& track, const std::optional<
       if (has_length && given_length <= 0.0 && reader.problemCount() == length_before) {
         reader.report(fields->pathOf("length_m"), fields->find("length_m")->valueMark(),
                       "length_m must be > 0, got " + describeLength(given_length));
+      }
+      // direction: both (default) or forward = one-way from `from` to `to`.
+      SegmentDirection direction = SegmentDirection::Both;
+      if (fields->has("direction")) {
+        const std::size_t direction_before = reader.problemCount();
+        const auto text = reader.string(*fields, "direction");
+        const auto parsed = text ? segmentDirectionFromString(*text) : std::nullopt;
+        if (parsed) {
+          direction = *parsed;
+        } else if (reader.problemCount() == direction_before) {
+          reader.report(fields->pathOf("direction"), fields->find("direction")->valueMark(),
+                        "direction must be both or forward, got '" + *text + "'");
+        }
       }
       for (const auto& [end, key] : {std::pair{from, "from"}, std::pair{to, "to"}}) {
         if (end && result.ids.count(*end) == 0) {
@@ -229,7 +242,7 @@ void readExplicitTrack(Reader& reader, const Fields& track, const std::optional<
         continue;
       }
       try {
-        map.addSegment(*a, *b, actual);
+        map.addSegment(*a, *b, actual, direction);
       } catch (const std::exception& error) {
         reader.report(path, fields->mark(), error.what());
       }

@@ -301,6 +301,15 @@ class Checker {
                                           : "consecutive stations are not joined by a segment";
         continue;
       }
+      // One-way: read from the segment itself, not through the map's adjacency flags.
+      const track::Segment& driven = map_.segment(*segment);
+      if (driven.direction == track::SegmentDirection::Forward && driven.a != a.station) {
+        Violation& v = add(ViolationKind::WrongWay, a.t_out, b.t_in);
+        involve(v, k, i);
+        onSegment(v, *segment, a.station, b.station);
+        v.detail = "the segment is one-way from station " + std::to_string(map_.station(driven.a).id) +
+                   " to " + std::to_string(map_.station(driven.b).id);
+      }
       if (!usable[i] || !usable[i + 1]) continue;
       const double length_m = map_.segment(*segment).length_m;
       const Duration expected =

@@ -27,6 +27,7 @@ const char* toString(ViolationKind kind) {
     case ViolationKind::Fifo: return "fifo";
     case ViolationKind::Closure: return "closure";
     case ViolationKind::Kinematic: return "kinematic";
+    case ViolationKind::WrongWay: return "wrong_way";
   }
   return "unknown";
 }

@@ -66,6 +66,57 @@ TEST(WorkshopLoaderTest, LoadsExplicitForm) {
   EXPECT_EQ(config.fleet[1].name, "carrier");
 }
 
+TEST(WorkshopLoaderTest, SegmentDirectionForwardIsOneWayFromFromToTo) {
+  const WorkshopConfig config = parseWorkshopConfig(R"(kinematics: {v_s: 1, v_g: 0.5, L_n: 2, L_a: 1, max_robots_per_segment: 4, turn_angle_deg: 30}
+track:
+  stations:
+    - {id: 1, kind: junction, x: 0, y: 0}
+    - {id: 2, kind: junction, x: 5, y: 0}
+    - {id: 3, kind: junction, x: 5, y: 5}
+    - {id: 4, kind: junction, x: 0, y: 5}
+  segments:
+    - {from: 2, to: 1, direction: forward}
+    - {from: 2, to: 3, direction: both}
+    - {from: 3, to: 4}
+)", kFile);
+  const TrackMap& map = config.track;
+  ASSERT_EQ(map.segmentCount(), 3u);
+  EXPECT_EQ(map.oneWayCount(), 1u);
+  EXPECT_EQ(map.segment(0).direction, SegmentDirection::Forward);
+  EXPECT_EQ(map.segment(1).direction, SegmentDirection::Both);
+  EXPECT_EQ(map.segment(2).direction, SegmentDirection::Both);  // the default
+  const auto idx = [&](common::StationId id) { return map.indexOf(id); };
+  EXPECT_TRUE(map.canDrive(idx(2), idx(1)));
+  EXPECT_FALSE(map.canDrive(idx(1), idx(2)));
+  EXPECT_TRUE(map.canDrive(idx(2), idx(3)));
+  EXPECT_TRUE(map.canDrive(idx(3), idx(2)));
+  EXPECT_FALSE(map.canDrive(idx(1), idx(3)));  // not joined at all
+  // The adjacency still lists both ends (the track is there), flagged.
+  ASSERT_EQ(map.neighbours(idx(1)).size(), 1u);
+  EXPECT_FALSE(map.neighbours(idx(1))[0].drivable);
+}
+
+TEST(WorkshopLoaderTest, BadSegmentDirectionIsAnErrorWithItsLine) {
+  const common::ConfigError error = errorOf(R"(kinematics: {v_s: 1, v_g: 0.5, L_n: 2, L_a: 1, max_robots_per_segment: 4, turn_angle_deg: 30}
+track:
+  stations:
+    - {id: 1, kind: junction, x: 0, y: 0}
+    - {id: 2, kind: junction, x: 5, y: 0}
+    - {id: 3, kind: junction, x: 5, y: 5}
+  segments:
+    - {from: 1, to: 2, direction: backward}
+    - {from: 2, to: 3, direction: Forward}
+    - {from: 3, to: 1,
+       direction: [forward]}
+)");
+  expectProblem(error, kFile, "track.segments[0].direction", 8,
+                "direction must be both or forward, got 'backward'");
+  expectProblem(error, kFile, "track.segments[1].direction", 9,
+                "direction must be both or forward, got 'Forward'");
+  expectProblem(error, kFile, "track.segments[2].direction", 11, "expected");
+  EXPECT_EQ(error.problems().size(), 3u);
+}
+
 TEST(WorkshopLoaderTest, NameDefaultsToFileStemAndFleetIsOptional) {
   const WorkshopConfig config = parseWorkshopConfig(R"(kinematics: {v_s: 1, v_g: 0.5, L_n: 2, L_a: 1, max_robots_per_segment: 4, turn_angle_deg: 30}
 track:

@@ -69,6 +69,60 @@ std::string dump(const ValidationReport& report, const track::TrackMap& map) {
   return text;
 }
 
+// ------------------------------------------------------------- one-way ---
+
+// crossMap with 1-2 one-way from 2 to 1 and 2-3 one-way from 2 to 3.
+track::TrackMap oneWayCrossMap() {
+  track::TrackMap map;
+  map.addStation({1, track::StationKind::MaterialStation, {0, 0}, "M1"});
+  map.addStation({2, track::StationKind::Junction, {10, 0}, ""});
+  map.addStation({3, track::StationKind::Workstation, {12, 0}, ""});
+  map.addStation({4, track::StationKind::Workstation, {10, 2}, ""});
+  map.addStation({5, track::StationKind::Workstation, {10, -2}, ""});
+  map.addSegment(1, 0, std::nullopt, track::SegmentDirection::Forward);
+  map.addSegment(1, 2, std::nullopt, track::SegmentDirection::Forward);
+  map.addSegment(1, 3);
+  map.addSegment(1, 4);
+  return map;
+}
+
+TEST(ValidatorTest, DrivingAgainstAOneWaySegmentIsWrongWay) {
+  const auto map = oneWayCrossMap();
+  // 1 [0,1] → 2 [9,11] → 3 parked: kinematically exact (valid on crossMap()),
+  // but 1 → 2 is against the direction; 2 → 3 is with it.
+  const auto report = validate(map, testKinematics(),
+                               {robot(map, 1, {{1, 0, 1}, {2, 9, 11}, {3, 11, kInf}})});
+  ASSERT_EQ(report.violations.size(), 1u) << dump(report, map);
+  EXPECT_EQ(report.count(ViolationKind::WrongWay), 1u);
+  const Violation& v = report.violations[0];
+  EXPECT_EQ(v.kind, ViolationKind::WrongWay);
+  EXPECT_EQ(v.robots, std::vector<RobotId>{1});
+  EXPECT_EQ(v.visits, std::vector<std::size_t>{0});
+  EXPECT_EQ(v.segment, segmentOf(map, 1, 2));
+  EXPECT_EQ(v.from_id, 1);
+  EXPECT_EQ(v.to_id, 2);
+  EXPECT_DOUBLE_EQ(v.t_begin, 1.0);
+  EXPECT_DOUBLE_EQ(v.t_end, 9.0);
+  EXPECT_NE(v.describe(map).find("wrong_way: robot 1 on segment 1 (M1) -> 2"), std::string::npos)
+      << v.describe(map);
+  EXPECT_NE(v.describe(map).find("one-way from station 2 to 1"), std::string::npos);
+}
+
+TEST(ValidatorTest, DrivingWithOneWaySegmentsIsValidAndTwoWayOnesStayTwoWay) {
+  const auto map = oneWayCrossMap();
+  // 4 [0,1] → 2 [1, 3+π] (turn) → 1 parked: with the direction of 2 → 1.
+  const double leave = 1.0 + kTurnPass;
+  const auto with = validate(map, testKinematics(),
+                             {robot(map, 1, {{4, 0, 1}, {2, 1, leave}, {1, leave + 8, kInf}})});
+  EXPECT_TRUE(with.ok()) << dump(with, map);
+  // 3 [0,1] → 2 [1,3] → 5 (turn) parked: 3 → 2 is against the direction.
+  const auto against = validate(map, testKinematics(),
+                                {robot(map, 2, {{3, 0, 1}, {2, 1, 1 + kTurnPass}, {5, 1 + kTurnPass, kInf}})});
+  ASSERT_EQ(against.count(ViolationKind::WrongWay), 1u) << dump(against, map);
+  EXPECT_EQ(against.violations.size(), 1u) << dump(against, map);
+  EXPECT_EQ(against.violations[0].from_id, 3);
+}
+
 // ---------------------------------------------------------------- valid ---
 
 TEST(ValidatorTest, FollowingAtADistanceIsValid) {

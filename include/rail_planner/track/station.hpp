@@ -24,11 +24,28 @@ struct Station {
   std::string name;               ///< optional label, e.g. "M1"
 };
 
-/// A two-way single-lane rail segment between two stations.
+/// Which ways a segment may be driven.
+enum class SegmentDirection {
+  Both,     ///< two-way (the default)
+  Forward   ///< one-way, only from its first end `a` to its second end `b`
+};
+
+/// "both", "forward" (the YAML spelling of a segment's `direction`).
+const char* toString(SegmentDirection direction);
+/// Inverse of toString(); nullopt for an unknown spelling.
+std::optional<SegmentDirection> segmentDirectionFromString(const std::string& text);
+
+/// A single-lane rail segment between two stations, two-way unless `direction` says otherwise.
 struct Segment {
   common::StationIndex a = common::kNoStation;
   common::StationIndex b = common::kNoStation;
   double length_m = 0.0;
+  SegmentDirection direction = SegmentDirection::Both;
+
+  /// True when a robot may drive this segment leaving from end `from` (an end of it).
+  bool allowsFrom(common::StationIndex from) const {
+    return direction == SegmentDirection::Both || from == a;
+  }
 
   /// The end that is not `s`. @throw std::invalid_argument if s is neither end.
   common::StationIndex otherEnd(common::StationIndex s) const;

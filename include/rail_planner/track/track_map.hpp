@@ -15,6 +15,9 @@ namespace rail_planner::track {
 struct Adjacent {
   common::SegmentIndex segment = common::kNoSegment;
   common::StationIndex station = common::kNoStation;
+  /// False when the segment is one-way towards this station's side: a robot
+  /// may not drive from this station to `station` (it may still come the other way).
+  bool drivable = true;
 };
 
 /// A finding of TrackMap::check(): errors make the map unusable, warnings do not.
@@ -25,7 +28,8 @@ struct TrackIssue {
 };
 
 /**
- * The rail network: stations joined by two-way single-lane segments.
+ * The rail network: stations joined by single-lane segments, two-way unless
+ * a segment is one-way (SegmentDirection::Forward).
  *
  * Stations and segments are addressed by dense indices (StationIndex,
  * SegmentIndex) for speed; Station::id is the user's number. The map is a
@@ -44,11 +48,13 @@ class TrackMap {
   /// Adds a segment between two existing stations.
   /// @param a, b station indices, a != b, not yet joined
   /// @param length_m the length; nullopt takes the distance between the positions
+  /// @param direction Forward: one-way, only from a to b
   /// @return its index
   /// @throw std::out_of_range on a bad index; std::invalid_argument on a self
   ///        loop, a duplicate segment or a non-positive / non-finite length
   common::SegmentIndex addSegment(common::StationIndex a, common::StationIndex b,
-                                  std::optional<double> length_m = std::nullopt);
+                                  std::optional<double> length_m = std::nullopt,
+                                  SegmentDirection direction = SegmentDirection::Both);
 
   std::size_t stationCount() const { return stations_.size(); }
   std::size_t segmentCount() const { return segments_.size(); }
@@ -60,7 +66,8 @@ class TrackMap {
   const std::vector<Station>& stations() const { return stations_; }
   const std::vector<Segment>& segments() const { return segments_; }
 
-  /// The neighbours of a station (unchecked index: hot path).
+  /// The neighbours of a station, both ways of every segment at it (unchecked
+  /// index: hot path); Adjacent::drivable says whether it may be driven to.
   const std::vector<Adjacent>& neighbours(common::StationIndex index) const {
     return adjacency_[index];
   }
@@ -73,6 +80,12 @@ class TrackMap {
   /// The segment joining a and b, if any.
   std::optional<common::SegmentIndex> findSegment(common::StationIndex a,
                                                   common::StationIndex b) const;
+
+  /// True when a robot may drive from → to: joined by a segment that allows that way.
+  bool canDrive(common::StationIndex from, common::StationIndex to) const;
+
+  /// Number of one-way segments (0: the whole map is two-way).
+  std::size_t oneWayCount() const { return one_way_count_; }
 
   /// Heading change in degrees [0, 180] for the pass prev → via → next.
   double headingChangeDeg(common::StationIndex prev, common::StationIndex via,
@@ -103,6 +116,7 @@ class TrackMap {
   std::vector<Segment> segments_;
   std::vector<std::vector<Adjacent>> adjacency_;
   std::unordered_map<common::StationId, common::StationIndex> index_of_id_;
+  std::size_t one_way_count_ = 0;
 };
 
 }  // namespace rail_planner::track

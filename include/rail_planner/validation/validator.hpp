@@ -21,12 +21,14 @@ enum class ViolationKind {
   Capacity,           ///< more same-direction robots on a segment than it holds
   Fifo,               ///< same direction: one robot entered before another and left after it
   Closure,            ///< a visit or occupancy meets a closed station or segment
-  Kinematic           ///< a single itinerary cannot be driven as written
+  Kinematic,          ///< a single itinerary cannot be driven as written
+  WrongWay            ///< a robot drives a one-way segment against its direction
 };
 
-inline constexpr std::size_t kViolationKindCount = 7;
+inline constexpr std::size_t kViolationKindCount = 8;
 
-/// "node", "occupying", "opposite_direction", "capacity", "fifo", "closure", "kinematic".
+/// "node", "occupying", "opposite_direction", "capacity", "fifo", "closure", "kinematic",
+/// "wrong_way".
 const char* toString(ViolationKind kind);
 
 /**
@@ -43,7 +45,7 @@ const char* toString(ViolationKind kind);
  *  - Fifo: [0] entered first and left last, [1] entered later and left first;
  *  - Capacity: every robot on the segment in that direction during the excess;
  *  - Closure: [0] the robot on the closed track, [1] the closure's cause (if any);
- *  - Kinematic: the robot alone.
+ *  - Kinematic, WrongWay: the robot alone.
  * `visits` is parallel to `robots` (for Capacity: empty): the index, in that
  * robot's itinerary, of the visit at the station, or of the visit the segment
  * is driven from.
@@ -121,7 +123,8 @@ struct ValidatorOptions {
  * only at the last visit, each window at least its pass (t_0 at the start, t_s
  * straight, t_g turn, t_e at the goal, 0 for a one-station itinerary),
  * consecutive stations joined by a segment, and t_in(next) − t_out(prev) ==
- * (L − L_a − L_n)/v_s (no stopping on open track). Across itineraries, per
+ * (L − L_a − L_n)/v_s (no stopping on open track); WrongWay: a one-way segment
+ * driven from its second end to its first. Across itineraries, per
  * station and per segment in time-sorted sweeps: Node / Occupying, opposite
  * directions, capacity min(max_robots_per_segment, floor(L/L_n)), FIFO, and
  * closures (the closure's cause is exempt). Empty itineraries (robots without
