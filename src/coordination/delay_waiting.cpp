@@ -94,6 +94,15 @@ FixedRouteSchedule scheduleFixedRoute(const track::TrackMap& map, const timing::
     }
     segments[i] = *segment;
   }
+  // Delay waiting only waits: a route that drives a one-way segment the wrong
+  // way (from the anchor on) has no timing, whatever the table says.
+  for (std::size_t i = a; i < n; ++i) {
+    if (!map.segment(segments[i]).allowsFrom(full[i])) {
+      result.reason = "segment " + stationName(map, full[i]) + " -> " + stationName(map, full[i + 1]) +
+                      " is one-way the other way";
+      return result;
+    }
+  }
 
   const auto first_gap = table.gapContaining(full[a], anchor.t_in);
   if (!first_gap) {

@@ -37,6 +37,7 @@ std::vector<StationIndex> freeRoute(TimeWindowPlanner& planner, StationIndex sta
     StationIndex best = common::kNoStation;
     double best_bound = here;
     for (const track::Adjacent& next : map.neighbours(station)) {
+      if (!next.drivable) continue;
       const double bound = planner.lowerBound(next.station, goal);
       if (bound < best_bound) {
         best_bound = bound;

@@ -155,7 +155,7 @@ struct TimeWindowPlanner::Impl {
     // at a station behaves the same whichever arc it came by: key the labels
     // by station then, which cuts the states by the station degree.
     station_keyed = std::all_of(graph->arc_classes.begin(), graph->arc_classes.end(),
-                                [](std::uint8_t c) { return c == 1; });
+                                [](std::uint8_t c) { return (c & 2) == 0; });
   }
 
   Configuration config;
@@ -374,6 +374,7 @@ TimeWindowPlanner::Result TimeWindowPlanner::Impl::plan(const Request& request,
         cls_q == kStart ? nullptr : g.turn_flag.data() + g.turn_offset[in_arc];
 
     for (std::uint32_t b = first; b < last; ++b) {
+      if (g.arc_allowed[b] == 0) continue;  // never against a one-way segment
       double lag_q;
       Time t_out_min;
       bool turn_here = false;

@@ -88,14 +88,25 @@ ClassicDijkstra::ClassicDijkstra(const track::TrackMap& map, const track::Kinema
 
   const std::size_t arcs = graph_.arcCount();
   const std::size_t stations = graph_.stationCount();
+  // allowed[a]: arc a may be driven (not against a one-way segment).
+  std::vector<bool> allowed(arcs);
+  for (ArcIndex a = 0; a < arcs; ++a) {
+    allowed[a] = map.segments()[graph_.arcSegment(a)].allowsFrom(graph_.arcSource(a));
+  }
   arc_lengths_.resize(arcs);
-  for (ArcIndex a = 0; a < arcs; ++a) arc_lengths_[a] = graph_.arcLength(a);
+  // An arc against a one-way segment weighs +inf: never relaxed.
+  for (ArcIndex a = 0; a < arcs; ++a) {
+    arc_lengths_[a] = allowed[a] ? graph_.arcLength(a) : kInfinity;
+  }
 
   // Arc-state graph, rows in vertex order so the CSR keeps the numbering.
-  std::size_t transitions = arcs;  // start-state edges
+  // Transitions only between allowed arcs (from the start states: onto them).
+  std::size_t transitions = 0;
   for (ArcIndex a = 0; a < arcs; ++a) {
+    if (!allowed[a]) continue;
+    ++transitions;  // the start-state edge onto a
     const auto range = graph_.arcsFrom(graph_.arcTarget(a));
-    transitions += range.second - range.first;
+    for (ArcIndex b = range.first; b < range.second; ++b) transitions += allowed[b] ? 1 : 0;
   }
   if (arcs + stations >= kNoVertex || transitions >= kNoVertex) {
     throw std::length_error("[ClassicDijkstra::ClassicDijkstra] map too large for 32-bit indices");
@@ -110,7 +121,9 @@ ClassicDijkstra::ClassicDijkstra(const track::TrackMap& map, const track::Kinema
     const StationIndex previous = graph_.arcSource(a);
     const StationIndex via = graph_.arcTarget(a);
     const auto range = graph_.arcsFrom(via);
+    if (!allowed[a]) continue;
     for (ArcIndex b = range.first; b < range.second; ++b) {
+      if (!allowed[b]) continue;
       const bool turn =
           map.isTurn(previous, via, graph_.arcTarget(b), kinematics.turn_angle_deg);
       edges.emplace_back(a, b);
@@ -121,6 +134,7 @@ ClassicDijkstra::ClassicDijkstra(const track::TrackMap& map, const track::Kinema
   for (StationIndex s = 0; s < stations; ++s) {
     const auto range = graph_.arcsFrom(s);
     for (ArcIndex b = range.first; b < range.second; ++b) {
+      if (!allowed[b]) continue;
       edges.emplace_back(static_cast<std::uint32_t>(arcs + s), b);
       properties.push_back(TransitionProperties{graph_.arcLength(b) / v_s});
     }
@@ -193,7 +207,9 @@ Route ClassicDijkstra::shortestByWeights(StationIndex from, StationIndex to,
               << "; weights must be >= 0 (or +inf)";
       throw std::invalid_argument(message.str());
     }
-    weights[a] = w;
+    // Never against a one-way segment, whatever the weighting says.
+    const bool allowed = graph_.map().segments()[graph_.arcSegment(a)].allowsFrom(graph_.arcSource(a));
+    weights[a] = allowed ? w : kInfinity;
   }
   return searchStations(from, to, weights);
 }

@@ -41,7 +41,9 @@ GoalDistanceBuilder::GoalDistanceBuilder(const track::TrackMap& map,
   arc_bound_s_.reserve(2 * map.segmentCount());
   for (StationIndex s = 0; s < stations; ++s) {
     offsets_.push_back(static_cast<std::uint32_t>(targets_.size()));
+    // Searched from the goal backwards: s → t is kept when t → s may be driven.
     for (const track::Adjacent& adjacent : map.neighbours(s)) {
+      if (!map.segments()[adjacent.segment].allowsFrom(adjacent.station)) continue;
       targets_.push_back(adjacent.station);
       // Clamped at 0 so that a (rejected elsewhere) too-short segment cannot
       // make a negative weight here.

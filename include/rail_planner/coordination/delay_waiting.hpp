@@ -58,6 +58,9 @@ struct FixedRouteSchedule {
  * @param occupancy eq. (7) node occupancy for the itinerary's weighted distance
  *        (nullptr: weighted distance = distance)
  * @return the itinerary (metrics filled), or infeasible with the reason
+ * A route that drives a one-way segment against its direction (from the
+ * anchor on) is infeasible, with that reason.
+ *
  * @throw std::invalid_argument when the route is empty, does not start at the
  *        anchor, or has stations that are not joined
  */

@@ -67,7 +67,7 @@ bool reachableForGood(const track::TrackMap& map, const reservation::Reservation
     const StationIndex s = stack.back();
     stack.pop_back();
     for (const auto& next : map.neighbours(s)) {
-      if (seen[next.station]) continue;
+      if (seen[next.station] || !next.drivable) continue;
       if (!shut_segment.empty() && shut_segment[next.segment]) continue;
       if (blocked(next.station)) continue;
       if (next.station == goal) return true;

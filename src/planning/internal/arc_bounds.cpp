@@ -39,6 +39,7 @@ void ArcBoundCache::build(StationIndex goal, std::vector<double>& bound) {
   heap_.clear();
   for (std::uint32_t c = g.arc_begin[goal]; c < g.arc_begin[goal + 1]; ++c) {
     const std::uint32_t into = g.arc_reverse[c];
+    if (g.arc_allowed[into] == 0) continue;  // one-way away from the goal
     bound[into] = t_e_;
     heap_.push_back(HeapEntry{t_e_, into});
   }
@@ -54,6 +55,7 @@ void ArcBoundCache::build(StationIndex goal, std::vector<double>& bound) {
     const double tail = g.arc_gap[b] + top.key;
     for (std::uint32_t c = g.arc_begin[p]; c < g.arc_begin[p + 1]; ++c) {
       const std::uint32_t a = g.arc_reverse[c];  // an arc into p
+      if (g.arc_allowed[a] == 0) continue;
       const bool turn = g.turn_flag[g.turn_offset[a] + k] != 0;
       const double candidate = (turn ? t_g_ : t_s_) + tail;
       if (candidate < bound[a]) {

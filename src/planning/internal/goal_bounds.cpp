@@ -47,7 +47,8 @@ void GoalBoundCache::build(StationIndex goal, Table& table) {
   const SearchGraph& g = *graph_;
   if (uniform_) {
     // Every arc weighs the same: breadth-first order is Dijkstra order. The
-    // track is undirected, so the arcs out of s are also the arcs into s.
+    // arcs into s are the reverses of the arcs out of s; a one-way segment
+    // leads into s only when its reverse arc (t → s) is allowed.
     std::vector<std::uint32_t>& hops = table.hops;
     hops.assign(g.stationCount(), kUnreached);
     hops[goal] = 0;
@@ -58,7 +59,7 @@ void GoalBoundCache::build(StationIndex goal, Table& table) {
       const std::uint32_t next = hops[s] + 1;
       for (std::uint32_t a = g.arc_begin[s]; a < g.arc_begin[s + 1]; ++a) {
         const StationIndex t = g.arc_target[a];
-        if (hops[t] != kUnreached) continue;
+        if (hops[t] != kUnreached || g.arc_allowed[g.arc_reverse[a]] == 0) continue;
         hops[t] = next;
         queue_.push_back(t);
       }
@@ -78,6 +79,7 @@ void GoalBoundCache::build(StationIndex goal, Table& table) {
     if (top.key > bound[top.station]) continue;
     for (std::uint32_t a = g.arc_begin[top.station]; a < g.arc_begin[top.station + 1]; ++a) {
       const StationIndex t = g.arc_target[a];
+      if (g.arc_allowed[g.arc_reverse[a]] == 0) continue;  // t → s runs against a one-way segment
       const double candidate = top.key + arc_bound_[a];
       if (candidate < bound[t]) {
         bound[t] = candidate;

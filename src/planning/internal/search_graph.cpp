@@ -22,6 +22,7 @@ SearchGraph buildSearchGraph(const track::TrackMap& map, const timing::WindowMod
   g.arc_length.reserve(arcs);
   g.arc_gap.reserve(arcs);
   g.arc_weighted.reserve(arcs);
+  g.arc_allowed.reserve(arcs);
   for (common::StationIndex s = 0; s < stations; ++s) {
     g.arc_begin.push_back(static_cast<std::uint32_t>(g.arc_target.size()));
     for (const track::Adjacent& adjacent : map.neighbours(s)) {
@@ -33,6 +34,7 @@ SearchGraph buildSearchGraph(const track::TrackMap& map, const timing::WindowMod
       g.arc_gap.push_back(model.segmentGap(length));
       const double f = occupancy.empty() ? 0.0 : occupancy[adjacent.station];
       g.arc_weighted.push_back((1.0 + f) * length);
+      g.arc_allowed.push_back(adjacent.drivable ? 1 : 0);
     }
   }
   g.arc_begin.push_back(static_cast<std::uint32_t>(g.arc_target.size()));
@@ -53,7 +55,7 @@ SearchGraph buildSearchGraph(const track::TrackMap& map, const timing::WindowMod
     for (std::uint32_t b = g.arc_begin[p]; b < g.arc_begin[p + 1]; ++b) {
       const bool turn = map.isTurn(q, p, g.arc_target[b], turn_angle);
       g.turn_flag.push_back(turn ? 1 : 0);
-      g.arc_classes[a] |= turn ? 2 : 1;
+      if (g.arc_allowed[b] != 0) g.arc_classes[a] |= turn ? 2 : 1;
     }
   }
   // Lattice detection (for the turn bound): one segment length, stations on

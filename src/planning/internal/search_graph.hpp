@@ -27,10 +27,15 @@ struct SearchGraph {
   /// q → p → (k-th neighbour of p) turns.
   std::vector<std::uint32_t> turn_offset;
   std::vector<std::uint8_t> turn_flag;
-  /// For arc a = q → p: bit 0 when some pass through p after a is straight,
-  /// bit 1 when some pass turns (p always has a way on: back along a).
+  /// For arc a = q → p: bit 0 when some pass through p after a onto an
+  /// allowed arc is straight, bit 1 when some such pass turns (0 when p has
+  /// no allowed way on: a one-way dead end).
   std::vector<std::uint8_t> arc_classes;
   std::vector<std::uint32_t> arc_reverse;       // the arc of the same segment the other way
+  /// 1 when the arc may be driven, 0 when it runs against a one-way segment.
+  /// Such arcs stay in the graph (arc_reverse and the turn rows need both
+  /// ways of every segment) but are never expanded nor searched backwards.
+  std::vector<std::uint8_t> arc_allowed;
 
   /// True when the track is a 4-connected lattice: every segment one length
   /// and axis-aligned, every station on integer lattice coordinates (all
