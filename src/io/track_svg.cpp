@@ -55,6 +55,21 @@ double typicalSpacingPx(const track::TrackMap& map, const Frame& frame) {
   return std::max(2.0, lengths[lengths.size() / 2] * frame.scale);
 }
 
+/// The arrowhead of a one-way segment: a triangle at its middle pointing a → b.
+std::string oneWayArrow(const Frame& frame, const common::Point2& a, const common::Point2& b,
+                        double size) {
+  const double ax = frame.x(a.x()), ay = frame.y(a.y());
+  const double bx = frame.x(b.x()), by = frame.y(b.y());
+  const double length = std::max(std::hypot(bx - ax, by - ay), 1e-9);
+  const double ux = (bx - ax) / length, uy = (by - ay) / length;  // along the segment
+  const double mx = 0.5 * (ax + bx), my = 0.5 * (ay + by);
+  const double tip_x = mx + ux * size, tip_y = my + uy * size;
+  const double back_x = mx - ux * size, back_y = my - uy * size;
+  const auto point = [](double x, double y) { return SvgDocument::num(x) + "," + SvgDocument::num(y); };
+  return point(tip_x, tip_y) + " " + point(back_x - uy * size, back_y + ux * size) + " " +
+         point(back_x + uy * size, back_y - ux * size);
+}
+
 }  // namespace
 
 std::string renderTrackSvg(const track::TrackMap& map, const TrackSvgOptions& options) {
@@ -73,6 +88,18 @@ std::string renderTrackSvg(const track::TrackMap& map, const TrackSvgOptions& op
     const auto& b = map.station(segment.b).position_m;
     svg.line(frame.x(a.x()), frame.y(a.y()), frame.x(b.x()), frame.y(b.y()), "#b8b8b8",
              rail_width, "stroke-linecap=\"round\"");
+  }
+  // One-way segments: an arrowhead in the driving direction (none on a
+  // two-way map, whose drawing stays as it was).
+  if (map.oneWayCount() > 0) {
+    svg.raw("<g class=\"one-way\">");
+    for (const auto& segment : map.segments()) {
+      if (segment.direction != track::SegmentDirection::Forward) continue;
+      svg.polygon(oneWayArrow(frame, map.station(segment.a).position_m,
+                              map.station(segment.b).position_m, std::max(3.0, rail_width * 1.8)),
+                  "#555");
+    }
+    svg.raw("</g>");
   }
   for (const common::SegmentIndex index : options.closed_segments) {
     const auto& segment = map.segment(index);
@@ -153,6 +180,14 @@ std::string renderTrackSvg(const track::TrackMap& map, const TrackSvgOptions& op
   svg.circle(x + 4, legend_y - 3, 3, "#8c8c8c");
   svg.text(x + 14, legend_y + 1, "rail station", 10);
   x += 95;
+  if (map.oneWayCount() > 0) {
+    svg.polygon(SvgDocument::num(x + 10) + "," + SvgDocument::num(legend_y - 3) + " " +
+                    SvgDocument::num(x) + "," + SvgDocument::num(legend_y - 8) + " " +
+                    SvgDocument::num(x) + "," + SvgDocument::num(legend_y + 2),
+                "#555");
+    svg.text(x + 14, legend_y + 1, "one-way", 10);
+    x += 75;
+  }
   if (!options.routes.empty()) {
     svg.text(x, legend_y + 1, "triangle = start, circle = target", 10, "start", "#555");
   }

@@ -28,7 +28,9 @@ struct TrackSvgOptions {
   std::vector<common::SegmentIndex> closed_segments;
 };
 
-/// Renders the track (segments, stations by kind, numbers) with optional routes.
+/// Renders the track (segments, stations by kind, numbers) with optional routes;
+/// a one-way segment gets an arrowhead at its middle pointing its driving way
+/// (in a <g class="one-way"> group; none on a two-way map).
 /// @return the SVG document text
 std::string renderTrackSvg(const track::TrackMap& map, const TrackSvgOptions& options);
 
