@@ -60,6 +60,16 @@ if(TARGET rail_planner_cli)
   rail_planner_cli_test(fleet_lane_validates "validate|--config|${lane}|${out}/fleet_lane.json" 0
     "-DEXPECT_STDOUT=fleet_lane.json: conflict-free: 3 robots")
   set_tests_properties(cli.fleet_lane_validates PROPERTIES FIXTURES_REQUIRED fleet_lane)
+  # One-way segments: the config-space solvers refuse them; auto plans the long way round.
+  set(ring ${data}/one_way_ring.yaml)
+  rail_planner_cli_test(fleet_one_way_lacam "fleet|--config|${ring}|--requests|${data}/one_way_ring_requests.yaml|--solver|lacam" 1
+    "-DEXPECT_STDERR=--solver lacam does not honour one-way segments yet")
+  rail_planner_cli_test(fleet_one_way_auto "fleet|--config|${ring}|--requests|${data}/one_way_ring_requests.yaml|--out|${out}/fleet_ring.json" 0
+    "-DOUT_FILE=${out}/fleet_ring.json")
+  set_tests_properties(cli.fleet_one_way_auto PROPERTIES FIXTURES_SETUP fleet_ring)
+  rail_planner_cli_test(fleet_one_way_validates "validate|--config|${ring}|${out}/fleet_ring.json" 0
+    "-DEXPECT_STDOUT=fleet_ring.json: conflict-free: 1 robots")
+  set_tests_properties(cli.fleet_one_way_validates PROPERTIES FIXTURES_REQUIRED fleet_ring)
   rail_planner_cli_test(fleet_bad_solver "fleet|--config|${lane}|--requests|${data}/lane_requests.yaml|--solver|cbs" 105
     "-DEXPECT_STDERR=--solver")
   rail_planner_cli_test(fleet_bad_config "fleet|--config|${data}/broken.yaml|--requests|${requests}" 2
