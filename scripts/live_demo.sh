@@ -16,11 +16,14 @@ ANCHORS=config/anchors_demo.csv
 RUN_S=${LIVE_DEMO_SECONDS:-35}
 
 if [ -z "${RAIL_PLANNER_LIVE_DEMO_NETNS:-}" ]; then
-  if [ ! -x "$BUILD/devel/lib/rail_planner/node" ] || [ ! -x "$BUILD/devel/lib/rail_planner/rail_planner_robot" ] ||
-     [ ! -x "$BUILD/devel/lib/rail_planner/rail_planner_lcm_bridge" ]; then
+  # Configure once; build the three programs every time (a no-op when they are
+  # up to date, and never a stale binary after a pull).
+  if [ ! -f "$BUILD/build.ninja" ]; then
     cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DRAIL_PLANNER_BUILD_ROS=ON -DRAIL_PLANNER_BUILD_LCM=ON >/dev/null
-    cmake --build "$BUILD" --target rail_planner_node rail_planner_robot rail_planner_lcm_bridge_node -j "$(nproc)"
   fi
+  cmake --build "$BUILD" --target rail_planner_node rail_planner_robot rail_planner_lcm_bridge_node -j "$(nproc)"
+  # The monitor and rostopic need the Python messages of the devel space.
+  cmake --build "$BUILD" --target rail_planner_generate_messages -j "$(nproc)" >/dev/null
   exec test/netns_run.sh --timeout $((RUN_S + 60)) -- env RAIL_PLANNER_LIVE_DEMO_NETNS=1 "$0" "$BUILD"
 fi
 
