@@ -77,6 +77,22 @@ class Fleet:
                 return (RobotStatus.AT_STATION, visit.station, 0, 0, 0.0, i + 1 < len(v))
         return None  # past the reservation's last window (beyond the horizon): a heartbeat
 
+    def late_where(self, path, now):
+        """Where a LATE report places the robot: the station of the window it is in while in the
+        window's first half, else driving into the next one (the coordinator counts a robot
+        through the later part of a window as heading on)."""
+        w = self.where(path, now)
+        if w is None or w[0] != RobotStatus.AT_STATION:
+            return w
+        v = path.visits
+        for i, visit in enumerate(v[:-1]):
+            t_in, t_out = visit.t_in.to_sec(), visit.t_out.to_sec()
+            if visit.station == w[1] and t_in <= now <= t_out:
+                if now > 0.5 * (t_in + t_out):
+                    return (RobotStatus.ON_SEGMENT, 0, visit.station, v[i + 1].station, HALF, True)
+                break
+        return w
+
     def status(self, robot, code, now, pos=None, delay=0.0):
         m = RobotStatus(robot_id=robot, status=code, stamp=rospy.Time.from_sec(now), delay_s=delay)
         if pos is not None:
@@ -170,7 +186,7 @@ def main():
             next_late = now + a.late_every_s
             r = fleet.driving_robot(now)
             if r is not None:
-                fleet.status(r, RobotStatus.LATE, now, fleet.where(fleet.paths[r], now), a.late_delay_s)
+                fleet.status(r, RobotStatus.LATE, now, fleet.late_where(fleet.paths[r], now), a.late_delay_s)
                 fleet.counts["status_late"] += 1
         if fleet.faulted is None and fault_at <= now < repair_at:
             r = fleet.driving_robot(now)
