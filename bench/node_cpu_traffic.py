@@ -22,6 +22,7 @@ import sys
 import rospy
 from rail_planner.msg import DeliveryTask, ReservedPath, RobotStatus
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import fab_workshop  # noqa: E402  (the same map reading and load ports as the workshop file)
 
