@@ -199,6 +199,27 @@ ExecutionCheck ExecutionMonitor::checkArcLength(const timing::Itinerary& itinera
   return classify(itinerary, plannedRoute(*map_, model_, itinerary), arc_length_m, t);
 }
 
+std::optional<LateEvent> ExecutionMonitor::delayedAt(const timing::Itinerary& itinerary,
+                                                     const std::vector<common::StationIndex>& route,
+                                                     const ExecutionCheck& check, Time t, std::size_t k,
+                                                     LateEvent event) const {
+  // No more than the delay at k itself: the windows before k are fixed and
+  // stay behind the robot, so once an event has moved k's window, the delay
+  // measured against them says nothing about k (taken as it is, every report
+  // would delay k once more: the re-planning loop of the live demo). At the
+  // earliest its front leaves k's zone after driving there at v_s.
+  const auto& kin = model_.kinematics();
+  const double s_k = visitArcLengths(*map_, itinerary)[k];
+  // In k's zone already, the delay there is the one measured.
+  if (check.arc_length_m + 0.5 * kin.robot_length_m >= s_k - 0.5 * kin.station_zone_m) return event;
+  const double to_front_out_m =
+      std::max(0.0, s_k + 0.5 * kin.station_zone_m - 0.5 * kin.robot_length_m - check.arc_length_m);
+  const double at_k = t + to_front_out_m / kin.straight_speed_mps - frontLeaves(*map_, model_, route, itinerary, k);
+  event.delay = std::min(event.delay, at_k);
+  if (!(event.delay > late_tolerance_s_)) return std::nullopt;  // k's window already waits for it
+  return event;
+}
+
 std::optional<LateEvent> ExecutionMonitor::lateEvent(const timing::Itinerary& itinerary,
                                                      const ExecutionCheck& check, Time t,
                                                      Time last_event) const {
@@ -209,7 +230,7 @@ std::optional<LateEvent> ExecutionMonitor::lateEvent(const timing::Itinerary& it
   event.delay = check.delay_s;
   event.where = check.station;
   event.now = std::min(t, frontLeaves(*map_, model_, route, itinerary, check.visit));
-  if (event.now >= last_event) return event;
+  if (event.now >= last_event) return delayedAt(itinerary, route, check, t, check.visit, event);
   // The plan had it past there at the last event: the coordinator's view of it then.
   event.exact = false;
   event.now = last_event;
@@ -217,7 +238,7 @@ std::optional<LateEvent> ExecutionMonitor::lateEvent(const timing::Itinerary& it
   while (k + 1 < n && last_event > frontLeaves(*map_, model_, route, itinerary, k) + kBoundarySlack) ++k;
   if (k + 1 >= n) return std::nullopt;
   event.where = itinerary.visits[k].station;
-  return event;
+  return delayedAt(itinerary, route, check, t, k, event);
 }
 
 }  // namespace rail_planner::session

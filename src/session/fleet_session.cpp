@@ -248,7 +248,8 @@ struct FleetSession::Impl {
         result.late = late;
       } else {
         result.message = "late by " + fmt(check.delay_s) +
-                         " s on its way into its goal: the coordinator takes late events before the goal only";
+                         " s, but no event: on its way into its goal (the coordinator takes late events before the "
+                         "goal only), or the plan already waits for it where the coordinator has it";
       }
     }
     result.check = check;

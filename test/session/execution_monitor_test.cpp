@@ -131,6 +131,7 @@ TEST_F(ExecutionMonitorTest, ALateEventKeepsThePlanUpToWhereTheRobotIs) {
   EXPECT_FALSE(after->exact);
   EXPECT_EQ(after->where, 2u);
   EXPECT_EQ(after->now, 7.0);
+  EXPECT_DOUBLE_EQ(after->delay, 3.0);  // 2's window can take it (its front out 5.5 m on: 14.5 s, not 10.5 s)
   // Late on its way into its goal: no event.
   const auto last = *monitor.check(plan, RailPosition::atStation(3), 20.0);
   EXPECT_EQ(last.progress, Progress::OnPlan);
@@ -155,6 +156,43 @@ TEST_F(ExecutionMonitorTest, PositionsFromARailLocalizerEstimate) {
   const auto check = monitor.checkArcLength(plan, 7.5, 7.5);
   EXPECT_EQ(check.progress, Progress::OnPlan);
   EXPECT_EQ(check.delay_s, 0.0);
+}
+
+}  // namespace
+}  // namespace rail_planner::session
+
+namespace rail_planner::session {
+namespace {
+
+// The live demo's re-planning loop: after an inexact event moved 2's window,
+// the robot drives on from 1 behind the fixed windows before 2. Each report
+// is late against them (3 s); 2 waits for it but 1 s short, within the
+// tolerance: no further event (measured where the robot is, every report
+// delayed 2 by another 3 s).
+TEST_F(ExecutionMonitorTest, AnInexactEventIsNotRepeatedOnceTheWindowWaits) {
+  const auto check = *monitor.check(plan, RailPosition::atStation(1), 9.0);
+  const auto first = monitor.lateEvent(plan, check, 9.0, 7.0);
+  ASSERT_TRUE(first);
+  ASSERT_FALSE(first->exact);
+  ASSERT_EQ(first->where, 2u);
+  // The coordinator's answer: 2 and everything after it 3 s later.
+  timing::Itinerary delayed = plan;
+  delayed.visits[2].t_out += first->delay;
+  delayed.visits[3].t_in += first->delay;
+  delayed.arrival += first->delay;
+  const auto segment = *map.findSegment(1, 2);
+  for (const double t : {10.0, 11.0, 12.0}) {
+    const double offset = t - 9.0;  // on at 1 m/s from 1, where it was at 9 s
+    const auto driving = *monitor.check(delayed, RailPosition::onSegment(segment, offset), t);
+    EXPECT_EQ(driving.progress, Progress::Late) << t;  // behind the fixed windows before 2
+    EXPECT_FALSE(monitor.lateEvent(delayed, driving, t, 7.0)) << "another event at " << t << " s";
+  }
+  // Slower than that (stopped short of 2): late at 2 too, an event again.
+  const auto stopped = *monitor.check(delayed, RailPosition::onSegment(segment, 1.0), 16.0);
+  const auto again = monitor.lateEvent(delayed, stopped, 16.0, 7.0);
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->where, 2u);
+  EXPECT_GT(again->delay, 2.0);
 }
 
 }  // namespace

@@ -117,7 +117,12 @@ localization::PlannedRoute plannedRoute(const track::TrackMap& map, const timing
  * the zone). When even that is before the last event, the coordinator cannot
  * go back: the delay is placed at the station the plan has it at or driving
  * into at the last event instead (LateEvent::exact false; the stations in
- * between keep their windows). Reports that come at least every tolerance
+ * between keep their windows). Either way the delay is at most how much
+ * later than its window the robot's front can leave `where`, driving there
+ * at v_s from where it is, and there is no event when that is within the
+ * tolerance: an earlier event already moved the window, and the fixed
+ * windows behind it cannot change (measured against those, every report
+ * would delay it once more). Reports that come at least every tolerance
  * keep this rare. A robot late on its last segment (into its goal) makes no
  * event: the coordinator takes late events before the goal only.
  */
@@ -160,7 +165,8 @@ class ExecutionMonitor {
    * @param t the report's time
    * @param last_event the coordinator's time of its last event (−inf before any)
    * @return the event; nullopt when it is late on its last segment, or the
-   *         plan has it at its goal by the last event
+   *         plan has it at its goal by the last event, or the
+   *         window of its station already waits for it within the tolerance
    */
   std::optional<LateEvent> lateEvent(const timing::Itinerary& itinerary, const ExecutionCheck& check,
                                      common::Time t, common::Time last_event) const;
@@ -171,6 +177,10 @@ class ExecutionMonitor {
  private:
   ExecutionCheck classify(const timing::Itinerary& itinerary, const localization::PlannedRoute& route,
                           double arc_length_m, common::Time t) const;
+  /// The event with its delay capped at visit k's own (see lateEvent), or none.
+  std::optional<LateEvent> delayedAt(const timing::Itinerary& itinerary,
+                                     const std::vector<common::StationIndex>& route, const ExecutionCheck& check,
+                                     common::Time t, std::size_t k, LateEvent event) const;
 
   const track::TrackMap* map_;
   timing::WindowModel model_;
