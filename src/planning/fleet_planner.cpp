@@ -345,6 +345,23 @@ FleetPlan FleetPlanner::plan(const std::vector<Request>& requests,
   }
 
   FleetPlan plan{std::move(best.plans), std::move(best.table)};
+  recountFigures(plan);
+  plan.attempts = attempts;
+  plan.expansions = expansions;
+  plan.runtime_s = std::chrono::duration<double>(Clock::now() - started).count();
+  return plan;
+}
+
+void recountFigures(FleetPlan& plan) {
+  plan.succeeded = 0;
+  plan.failures = 0;
+  plan.sum_of_arrivals = 0.0;
+  plan.sum_of_travel_times = 0.0;
+  plan.makespan = 0.0;
+  plan.total_waiting = 0.0;
+  plan.total_distance_m = 0.0;
+  plan.total_weighted_distance = 0.0;
+  plan.total_turns = 0;
   for (const RobotPlan& robot : plan.robots) {
     if (robot.status != PlanStatus::Success) {
       ++plan.failures;
@@ -360,10 +377,6 @@ FleetPlan FleetPlanner::plan(const std::vector<Request>& requests,
     plan.total_weighted_distance += itinerary.weighted_distance;
     plan.total_turns += itinerary.turns;
   }
-  plan.attempts = attempts;
-  plan.expansions = expansions;
-  plan.runtime_s = std::chrono::duration<double>(Clock::now() - started).count();
-  return plan;
 }
 
 }  // namespace rail_planner::planning

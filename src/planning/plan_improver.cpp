@@ -36,33 +36,6 @@ std::string ImprovementStats::summary() const {
   return buffer;
 }
 
-void recountFigures(FleetPlan& plan) {
-  plan.succeeded = 0;
-  plan.failures = 0;
-  plan.sum_of_arrivals = 0.0;
-  plan.sum_of_travel_times = 0.0;
-  plan.makespan = 0.0;
-  plan.total_waiting = 0.0;
-  plan.total_distance_m = 0.0;
-  plan.total_weighted_distance = 0.0;
-  plan.total_turns = 0;
-  for (const RobotPlan& robot : plan.robots) {
-    if (robot.status != PlanStatus::Success) {
-      ++plan.failures;
-      continue;
-    }
-    const timing::Itinerary& itinerary = robot.itinerary;
-    ++plan.succeeded;
-    plan.sum_of_arrivals += itinerary.arrival;
-    plan.sum_of_travel_times += itinerary.travel_time;
-    plan.makespan = std::max(plan.makespan, itinerary.arrival);
-    plan.total_waiting += itinerary.waiting;
-    plan.total_distance_m += itinerary.distance_m;
-    plan.total_weighted_distance += itinerary.weighted_distance;
-    plan.total_turns += itinerary.turns;
-  }
-}
-
 PlanImprover::PlanImprover(TimeWindowPlanner& planner) : planner_(&planner) {}
 
 namespace {

@@ -93,6 +93,10 @@ struct FleetPlan {
   std::string summary() const;
 };
 
+/// Recomputes a plan's figures (succeeded, failures, Σ arrival, makespan,
+/// waiting, distances, turns) from its robots.
+void recountFigures(FleetPlan& plan);
+
 /**
  * Prioritized planning of a fleet with the TimeWindowPlanner.
  *

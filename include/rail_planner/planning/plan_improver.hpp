@@ -124,8 +124,4 @@ class PlanImprover {
   TimeWindowPlanner* planner_;
 };
 
-/// Recomputes a plan's figures (succeeded, failures, Σ arrival, makespan,
-/// waiting, distances, turns) from its robots.
-void recountFigures(FleetPlan& plan);
-
 }  // namespace rail_planner::planning
