@@ -201,21 +201,7 @@ MapfResult solveMapfWith(const track::MovingAiMap& map, const std::vector<track:
     prioritized = solveMapf(map, agents, first);
     if (prioritized.solved) return prioritized;
   }
-  std::vector<Request> requests;
-  requests.reserve(agents.size());
-  for (std::size_t i = 0; i < agents.size(); ++i) {
-    const auto start = map.stationAt(agents[i].start.x, agents[i].start.y);
-    const auto goal = map.stationAt(agents[i].goal.x, agents[i].goal.y);
-    if (!start || !goal) {
-      throw std::invalid_argument("[solveMapfWith] agent " + std::to_string(i) +
-                                  ": start or goal is not a passable cell");
-    }
-    Request request;
-    request.robot = static_cast<common::RobotId>(i);
-    request.start = *start;
-    request.goal = *goal;
-    requests.push_back(request);
-  }
+  const std::vector<Request> requests = mapfRequests(map, agents);
   ConfigSpaceOptions search;
   search.algorithm = solver == FleetSolver::Pibt ? ConfigSpaceAlgorithm::Pibt : ConfigSpaceAlgorithm::Lacam;
   search.time_limit_s = std::max(0.0, options.time_limit_s - secondsSince(started));

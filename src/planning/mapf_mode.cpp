@@ -62,27 +62,31 @@ double MapfResult::socRatio() const {
   return static_cast<double>(soc) / static_cast<double>(sum_of_shortest);
 }
 
-MapfResult solveMapf(const track::MovingAiMap& map, const std::vector<track::ScenarioAgent>& agents,
-                     const MapfOptions& options) {
-  const auto started = std::chrono::steady_clock::now();
-  const track::Kinematics kinematics = mapfKinematics(map.cell_m);
+std::vector<Request> mapfRequests(const track::MovingAiMap& map,
+                                  const std::vector<track::ScenarioAgent>& agents) {
   std::vector<Request> requests;
   requests.reserve(agents.size());
   for (std::size_t i = 0; i < agents.size(); ++i) {
     const auto start = map.stationAt(agents[i].start.x, agents[i].start.y);
     const auto goal = map.stationAt(agents[i].goal.x, agents[i].goal.y);
     if (!start || !goal) {
-      throw std::invalid_argument("[solveMapf] agent " + std::to_string(i) +
+      throw std::invalid_argument("[mapfRequests] agent " + std::to_string(i) +
                                   ": start or goal is not a passable cell");
     }
     Request request;
     request.robot = static_cast<common::RobotId>(i);
-    request.priority = 1;
     request.start = *start;
     request.goal = *goal;
-    request.release_time = 0.0;
     requests.push_back(request);
   }
+  return requests;
+}
+
+MapfResult solveMapf(const track::MovingAiMap& map, const std::vector<track::ScenarioAgent>& agents,
+                     const MapfOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  const track::Kinematics kinematics = mapfKinematics(map.cell_m);
+  const std::vector<Request> requests = mapfRequests(map, agents);
   FleetPlanner planner(TimeWindowPlanner::Configuration(map.track, kinematics));
   FleetOptions fleet_options;
   fleet_options.time_limit_s = options.time_limit_s;

@@ -42,6 +42,18 @@ struct MapfPathEntry {
 };
 
 /**
+ * One request per scenario agent (robot id = the agent's index, priority 1,
+ * released at 0), the MAPF instance every solver of this mode plans.
+ *
+ * @param map the grid
+ * @param agents the scenario's agents
+ * @return the requests, in agent order
+ * @throw std::invalid_argument when an agent's start or goal is not a passable cell
+ */
+std::vector<Request> mapfRequests(const track::MovingAiMap& map,
+                                  const std::vector<track::ScenarioAgent>& agents);
+
+/**
  * Converts an itinerary planned in MAPF mode into the JSON convention: one
  * entry per visit, t_in = the timestep of arrival (the window [t − 0.5, ...]
  * starts half a step before it; 0 for the first visit), t_out = the last
