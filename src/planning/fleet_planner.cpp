@@ -84,7 +84,11 @@ class AttemptRunner {
     for (std::size_t i = 0; i < requests.size(); ++i) start_owner_.emplace(requests[i].start, i);
   }
 
-  void run(Attempt& attempt, const std::vector<std::size_t>& order) {
+  // With stop_at_failure the attempt ends at the first robot that fails
+  // (before any repair or retry): a probe whose failures say whom to plan
+  // first, not a plan.
+  void run(Attempt& attempt, const std::vector<std::size_t>& order, bool stop_at_failure = false) {
+    stop_at_failure_ = stop_at_failure;
     attempt_ = &attempt;
     state_.assign(requests_.size(), kUnplanned);
     attempt.plans.assign(requests_.size(), RobotPlan{});
@@ -93,7 +97,10 @@ class AttemptRunner {
         attempt.table.holdStation(request.robot, request.start, epoch_);
       }
     }
-    for (const std::size_t index : order) planOne(index);
+    for (const std::size_t index : order) {
+      planOne(index);
+      if (stop_at_failure && attempt.failures > 0) return;
+    }
     for (bool progress = options_.retry_failed_last; progress && attempt.failures > 0;) {
       progress = false;
       const std::vector<std::size_t> round = attempt.order;
@@ -245,7 +252,9 @@ class AttemptRunner {
     }
     attempt_->order.push_back(index);
     state_[index] = kDone;
-    if (!result && options_.unplanned_starts == UnplannedStarts::Lazy) repairAround(request.start, index);
+    if (!result && options_.unplanned_starts == UnplannedStarts::Lazy && !stop_at_failure_) {
+      repairAround(request.start, index);
+    }
   }
 
   TimeWindowPlanner& planner_;
@@ -258,6 +267,7 @@ class AttemptRunner {
   std::vector<std::uint8_t> state_;
   std::unordered_map<common::StationIndex, std::size_t> start_owner_;
   std::vector<std::size_t> lifted_;
+  bool stop_at_failure_ = false;
 };
 
 }  // namespace
@@ -308,11 +318,37 @@ FleetPlan FleetPlanner::plan(const std::vector<Request>& requests,
   std::mt19937_64 random(options.seed);
   std::set<std::uint64_t> tried;
 
+  // Fail fast: a first attempt that stops at its first failure; the full
+  // attempt then plans the robots that failed first (the restart it would
+  // have needed, without the cost of finishing a plan that is dropped).
+  std::size_t attempts = 0;
+  std::size_t expansions = 0;
+  std::vector<std::size_t> first_order = order;
   Attempt best(initial);
-  runner.run(best, order);
-  tried.insert(hashOrder(order));
-  std::size_t attempts = 1;
-  std::size_t expansions = best.expansions;
+  bool planned = false;
+  if (options.fail_fast && options.max_restarts > 0 && options.unplanned_starts == UnplannedStarts::Lazy) {
+    runner.run(best, order, true);
+    ++attempts;
+    expansions += best.expansions;
+    tried.insert(hashOrder(order));
+    if (best.failures == 0) {
+      planned = true;
+    } else {
+      // The robots planned so far are in best.order; the one that failed is its last.
+      const std::size_t failed = best.order.back();
+      first_order.assign(1, failed);
+      for (const std::size_t index : order) {
+        if (index != failed) first_order.push_back(index);
+      }
+      best = Attempt(initial);
+    }
+  }
+  if (!planned) {
+    runner.run(best, first_order);
+    tried.insert(hashOrder(first_order));
+    ++attempts;
+    expansions += best.expansions;
+  }
   const Attempt* last = &best;
   Attempt candidate(initial);
   while (last->failures > 0 && attempts <= options.max_restarts && Clock::now() < deadline &&

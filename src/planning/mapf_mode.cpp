@@ -95,6 +95,7 @@ MapfResult solveMapf(const track::MovingAiMap& map, const std::vector<track::Sce
   fleet_options.unplanned_starts = options.unplanned_starts;
   fleet_options.seed = options.seed;
   fleet_options.order_rule = options.order_rule;
+  fleet_options.fail_fast = true;
   FleetPlan plan = planner.plan(requests, fleet_options);
   const double first_runtime_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
