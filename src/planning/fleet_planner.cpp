@@ -318,34 +318,38 @@ FleetPlan FleetPlanner::plan(const std::vector<Request>& requests,
   std::mt19937_64 random(options.seed);
   std::set<std::uint64_t> tried;
 
-  // Fail fast: a first attempt that stops at its first failure; the full
-  // attempt then plans the robots that failed first (the restart it would
-  // have needed, without the cost of finishing a plan that is dropped).
+  // Fail fast: a first attempt that stops at its first failure, then one
+  // that plans that robot first (the restart the failure would have cost,
+  // without finishing a plan that is dropped). When that one fails too, the
+  // usual first attempt and restarts follow as without fail_fast.
   std::size_t attempts = 0;
   std::size_t expansions = 0;
-  std::vector<std::size_t> first_order = order;
   Attempt best(initial);
   bool planned = false;
   if (options.fail_fast && options.max_restarts > 0 && options.unplanned_starts == UnplannedStarts::Lazy) {
     runner.run(best, order, true);
     ++attempts;
     expansions += best.expansions;
-    tried.insert(hashOrder(order));
-    if (best.failures == 0) {
-      planned = true;
-    } else {
+    planned = best.failures == 0;
+    if (!planned && attempts <= options.max_restarts && Clock::now() < deadline) {
       // The robots planned so far are in best.order; the one that failed is its last.
       const std::size_t failed = best.order.back();
-      first_order.assign(1, failed);
+      std::vector<std::size_t> failed_first{failed};
       for (const std::size_t index : order) {
-        if (index != failed) first_order.push_back(index);
+        if (index != failed) failed_first.push_back(index);
       }
       best = Attempt(initial);
+      runner.run(best, failed_first);
+      ++attempts;
+      expansions += best.expansions;
+      tried.insert(hashOrder(failed_first));
+      planned = best.failures == 0;
     }
+    if (!planned) best = Attempt(initial);
   }
   if (!planned) {
-    runner.run(best, first_order);
-    tried.insert(hashOrder(first_order));
+    runner.run(best, order);
+    tried.insert(hashOrder(order));
     ++attempts;
     expansions += best.expansions;
   }

@@ -45,9 +45,11 @@ struct FleetOptions {
   /// Plan the robots that failed in their turn once more after everyone else
   /// (they stand still meanwhile; robots that stood in their way have moved).
   bool retry_failed_last = true;
-  /// Lazy starts with max_restarts > 0: the first attempt stops at its first
-  /// robot that fails, and the next plans that robot first (the restart the
-  /// failure would have cost, without finishing a plan that is dropped).
+  /// Lazy starts with max_restarts > 0: a first attempt that stops at its
+  /// first failure, then one that plans that robot first; when that one
+  /// fails too, the usual first attempt and restarts follow (each of these
+  /// counts as an attempt). Saves finishing a plan that would be dropped
+  /// when one robot stands in the way of an order.
   bool fail_fast = false;
   std::uint64_t seed = 1;  ///< for the shuffles of repeated restarts
   UnplannedStarts unplanned_starts = UnplannedStarts::Held;
@@ -132,8 +134,9 @@ void recountFigures(FleetPlan& plan);
  *     standing in their way have left by then), as long as a round succeeds
  *     for at least one of them. A robot that succeeds so plans after robots of
  *     lower priority.
- *  4. Restarts (max_restarts > 0): with fail_fast (Lazy only), the first
- *     attempt ends at its first failure and counts as one; then, while time is left, plan again from the
+ *  4. Restarts (max_restarts > 0): with fail_fast (Lazy only), first a
+ *     probe that ends at its first failure and an attempt with that robot
+ *     first (kept when complete, else the usual first attempt); then, while time is left, plan again from the
  *     initial table with the failed robots moved to the front (in their old
  *     relative order); an order tried before is shuffled instead (failed
  *     first). The attempt with the fewest failures, then the least sum of
