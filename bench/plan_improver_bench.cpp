@@ -10,15 +10,20 @@
 //
 //   plan_improver_bench [--data DIR] [--budgets 0,1,5] [--seed N] [--only NAME] [--size N]
 //                       [--order robot_id|longest_first|blocking]
-//                       [--verbose]
+//                       [--iterations N] [--verbose]
 //
 // --verbose adds the neighbourhood kinds' kept / tried counts and final weights.
+// --iterations N stops each improvement after N neighbourhoods (the budget
+// still bounds it: compare variants by work done, not by a loaded clock);
+// cpu_s: the process' CPU time for the run (on a loaded machine the wall
+// time is up to several times that).
 //
 // DIR defaults to ../shared/data beside the checkout; instances whose files
 // are absent are reported as skipped.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -69,6 +74,7 @@ const RailInstance kRailInstances[] = {
 // id order within a priority), then the improver for `budget` seconds.
 void runRail(const RailInstance& instance, const std::string& path, double budget, std::uint64_t seed,
              bool verbose) {
+  const std::clock_t cpu_started = std::clock();
   const auto started = Clock::now();
   const track::MovingAiMap grid = track::loadMovingAiMap(path, 1.0);
   const track::TrackMap& map = grid.track;
@@ -101,6 +107,7 @@ void runRail(const RailInstance& instance, const std::string& path, double budge
   stats.first_failures = stats.final_failures = plan.failures;
   if (budget > 0.0) stats = planning::PlanImprover(planner.planner()).improve(requests, plan, improver_options);
   const double wall = std::chrono::duration<double>(Clock::now() - started).count();
+  const double cpu = static_cast<double>(std::clock() - cpu_started) / CLOCKS_PER_SEC;
   // The bound, untimed: each robot alone on the empty track.
   const reservation::ReservationTable empty(map, kinematics);
   double solo = 0.0;
@@ -109,8 +116,8 @@ void runRail(const RailInstance& instance, const std::string& path, double budge
     if (alone && plan.robots[i].status == planning::PlanStatus::Success) solo += alone.itinerary.arrival;
   }
   const auto report = validation::validate(map, kinematics, plan.itineraries());
-  std::printf("%-20s %6.1f %8.3f %8.3f %8.3f %8.3f %6zu %8.3f %4zu->%-4zu %s\n", instance.name, budget,
-              stats.first_cost / solo, first_s, stats.final_cost / solo, wall, stats.improvements,
+  std::printf("%-20s %6.2f %8.3f %8.3f %8.3f %8.3f %7.3f %6zu %8.3f %4zu->%-4zu %s\n", instance.name, budget,
+              stats.first_cost / solo, first_s, stats.final_cost / solo, wall, cpu, stats.improvements,
               stats.improvements > 0 ? first_s + stats.last_improvement_s : 0.0, stats.first_failures,
               stats.final_failures, report.ok() ? "ok" : report.summary().c_str());
   if (verbose) std::printf("  %s\n", stats.summary().c_str());
@@ -133,12 +140,14 @@ int main(int argc, char** argv) {
   std::string only;
   bool verbose = false;
   std::size_t size = 8;
+  std::size_t iterations = 0;
   planning::OrderRule order = planning::MapfOptions{}.order_rule;
   for (int i = 1; i < argc; i += 2) {
     const std::string flag = argv[i];
     if (flag == "--verbose") {
       verbose = true;
       --i;
+
     } else if (i + 1 >= argc) {
       std::fprintf(stderr, "%s needs a value\n", argv[i]);
       return 1;
@@ -155,6 +164,8 @@ int main(int argc, char** argv) {
         return 1;
       }
       order = *parsed;
+    } else if (flag == "--iterations") {
+      iterations = std::stoul(argv[i + 1]);
     } else if (flag == "--size") {
       size = std::stoul(argv[i + 1]);
     } else if (flag == "--only") {
@@ -164,8 +175,8 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  std::printf("%-20s %6s %8s %8s %8s %8s %6s %8s %9s %s\n", "instance", "budget", "first", "first_s",
-              "final", "wall_s", "impr", "last_s", "failures", "validator");
+  std::printf("%-20s %6s %8s %8s %8s %8s %7s %6s %8s %9s %s\n", "instance", "budget", "first", "first_s",
+              "final", "wall_s", "cpu_s", "impr", "last_s", "failures", "validator");
   for (const Instance& instance : kInstances) {
     if (!only.empty() && only != instance.name) continue;
     const std::string map_path = data + "/" + instance.map;
@@ -175,6 +186,7 @@ int main(int argc, char** argv) {
       continue;
     }
     for (const double budget : budgets) {
+      const std::clock_t cpu_started = std::clock();
       const auto started = Clock::now();
       const track::MovingAiMap map = track::loadMovingAiMap(map_path, 1.0);
       const auto agents = track::loadMovingAiScenario(scen_path, instance.agents);
@@ -182,16 +194,18 @@ int main(int argc, char** argv) {
       options.improve_time_s = budget;
       options.seed = seed;
       options.neighbourhood_size = size;
+      options.improve_iterations = iterations;
       options.order_rule = order;
       const planning::MapfResult result = planning::solveMapf(map, agents, options);
       const double wall = std::chrono::duration<double>(Clock::now() - started).count();
+      const double cpu = static_cast<double>(std::clock() - cpu_started) / CLOCKS_PER_SEC;
       const double load = wall - result.runtime_s;
       const auto report = validation::validate(map.track, planning::mapfKinematics(), result.itineraries,
                                                {}, validation::ValidatorOptions::mapf());
       const double shortest = static_cast<double>(std::max<std::int64_t>(1, result.sum_of_shortest));
-      std::printf("%-20s %6.1f %8.3f %8.3f %8.3f %8.3f %6zu %8.3f %4zu->%-4zu %s\n", instance.name, budget,
+      std::printf("%-20s %6.2f %8.3f %8.3f %8.3f %8.3f %7.3f %6zu %8.3f %4zu->%-4zu %s\n", instance.name, budget,
                   static_cast<double>(result.first_soc) / shortest, load + result.first_runtime_s,
-                  result.socRatio(), wall, result.improvement.improvements,
+                  result.socRatio(), wall, cpu, result.improvement.improvements,
                   result.improvement.improvements > 0
                       ? load + result.first_runtime_s + result.improvement.last_improvement_s
                       : 0.0,

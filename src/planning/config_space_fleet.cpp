@@ -7,6 +7,7 @@
 #include <unordered_set>
 
 #include "rail_planner/planning/config_space_timing.hpp"
+#include "rail_planner/planning/plan_improver.hpp"
 #include "rail_planner/reservation/reservation_table.hpp"
 
 namespace rail_planner::planning {
@@ -207,8 +208,23 @@ MapfResult solveMapfWith(const track::MovingAiMap& map, const std::vector<track:
   search.time_limit_s = std::max(0.0, options.time_limit_s - secondsSince(started));
   search.interrupt_flag = options.interrupt_flag;
   search.seed = seed;
-  const FleetPlan plan = planFleetInConfigSpace(map.track, mapfKinematics(map.cell_m), requests, search);
+  FleetPlan plan = planFleetInConfigSpace(map.track, mapfKinematics(map.cell_m), requests, search);
   if (solver == FleetSolver::Auto && !plan.complete()) return prioritized;
+  // The anytime improver on the configuration-space plan, as solveMapf does.
+  const double first_runtime_s = secondsSince(started);
+  const std::size_t first_failures = plan.failures;
+  const double first_sum = plan.sum_of_arrivals;
+  ImprovementStats improvement;
+  ImproverOptions improver_options;
+  improver_options.time_limit_s = std::min(options.improve_time_s, options.time_limit_s - first_runtime_s);
+  if (options.improve_time_s > 0.0 && improver_options.time_limit_s > 0.0) {
+    improver_options.interrupt_flag = options.interrupt_flag;
+    improver_options.seed = options.seed;
+    improver_options.neighbourhood_size = options.neighbourhood_size;
+    improver_options.max_iterations = options.improve_iterations;
+    TimeWindowPlanner planner(TimeWindowPlanner::Configuration(map.track, mapfKinematics(map.cell_m)));
+    improvement = PlanImprover(planner).improve(requests, plan, improver_options);
+  }
 
   MapfResult result;
   result.attempts = plan.attempts + prioritized.attempts;
@@ -233,6 +249,10 @@ MapfResult solveMapfWith(const track::MovingAiMap& map, const std::vector<track:
     result.agents.push_back(std::move(agent));
   }
   result.solved = result.failures == 0;
+  result.first_soc = static_cast<std::int64_t>(std::llround(first_sum));
+  result.first_failures = first_failures;
+  result.first_runtime_s = first_runtime_s;
+  result.improvement = improvement;
   result.runtime_s = secondsSince(started);
   return result;
 }

@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "planning_test_support.hpp"
+#include "rail_planner/planning/config_space_fleet.hpp"
 #include "rail_planner/planning/fleet_planner.hpp"
 #include "rail_planner/planning/mapf_mode.hpp"
 #include "rail_planner/track/moving_ai_loader.hpp"
@@ -478,6 +479,76 @@ TEST(PlanImproverTest, SharedToysEndWithAStatusAndTheRingIsImproved) {
   expectConflictFree(map.track, mapfKinematics(), plan.itineraries(), {},
                      validation::ValidatorOptions::mapf());
   EXPECT_EQ(mapfConflicts(map, plan), 0u);
+}
+
+// Fail fast (FleetOptions::fail_fast, MAPF mode's default): the same plan
+// as without it when the first attempt has no failure, a valid one always,
+// and the probe that stops early is exercised on dense grids.
+TEST(PlanImproverTest, FailFastPlansAreValidAndTheSameWithoutAFailure) {
+  std::size_t probes_stopped = 0;
+  for (std::uint32_t seed = 1; seed <= 10; ++seed) {
+    const GridInstance instance = randomGrid(100 + seed, 14, 14, 0.25, 30 + 3 * seed);
+    const auto requests = mapfRequests(instance);
+    const auto kinematics = mapfKinematics();
+    const auto run = [&](bool fail_fast) {
+      FleetPlanner planner(TimeWindowPlanner::Configuration(instance.map.track, kinematics));
+      FleetOptions options;
+      options.unplanned_starts = UnplannedStarts::Lazy;
+      options.max_restarts = 20;
+      options.order_rule = OrderRule::ShortestFirst;
+      options.fail_fast = fail_fast;
+      options.time_limit_s = 600.0;
+      return planner.plan(requests, options);
+    };
+    const FleetPlan usual = run(false);
+    const FleetPlan fast = run(true);
+    SCOPED_TRACE("seed " + std::to_string(seed) + ": " + usual.summary() + " / " + fast.summary());
+    expectConflictFree(instance.map.track, kinematics, fast.itineraries(), {},
+                       validation::ValidatorOptions::mapf());
+    EXPECT_EQ(mapfConflicts(instance.map, fast), 0u);
+    expectTableMatches(fast, instance.map.track, kinematics);
+    if (usual.attempts == 1) {
+      // No failure in the first attempt: the probe is that attempt.
+      EXPECT_EQ(fast.attempts, 1u);
+      EXPECT_DOUBLE_EQ(fast.sum_of_arrivals, usual.sum_of_arrivals);
+      EXPECT_EQ(fast.failures, 0u);
+    } else {
+      ++probes_stopped;
+      EXPECT_GE(fast.attempts, 2u);
+      EXPECT_LE(fast.attempts, 21u);
+    }
+  }
+  EXPECT_GE(probes_stopped, 1u);
+}
+
+// mapf --solver pibt|lacam --improve S: the configuration-space plan is the
+// first solution and the improver lowers it, validated.
+TEST(PlanImproverTest, SolveMapfWithImprovesAConfigurationSpacePlan) {
+  RAIL_PLANNER_REQUIRE_SHARED(ring_map, "mapf/synthetic/rail_ring.map");
+  RAIL_PLANNER_REQUIRE_SHARED(ring_scen, "mapf/synthetic/rail_ring-k30.scen");
+  const GridInstance instance{track::loadMovingAiMap(ring_map, 1.0), track::loadMovingAiScenario(ring_scen, 30)};
+  for (const FleetSolver solver : {FleetSolver::Pibt, FleetSolver::Lacam}) {
+    MapfOptions first_only;
+    first_only.improve_time_s = 0.0;
+    const MapfResult first = solveMapfWith(instance.map, instance.agents, first_only, solver, 3);
+    ASSERT_TRUE(first.solved) << toString(solver) << ": " << first.failures << " failed";
+    EXPECT_EQ(first.first_soc, first.soc);
+    EXPECT_EQ(first.improvement.iterations, 0u);
+    MapfOptions options;
+    options.improve_time_s = 600.0;
+    options.improve_iterations = 200;  // a fixed amount of search
+    const MapfResult improved = solveMapfWith(instance.map, instance.agents, options, solver, 3);
+    SCOPED_TRACE(std::string(toString(solver)) + ": " + improved.improvement.summary());
+    ASSERT_TRUE(improved.solved);
+    EXPECT_EQ(improved.first_soc, first.soc);  // the same first solution
+    EXPECT_EQ(improved.improvement.iterations, 200u);
+    EXPECT_LE(improved.soc, improved.first_soc);
+    EXPECT_LT(improved.soc, improved.first_soc);  // a PIBT / LaCAM plan leaves room on a single lane
+    EXPECT_GE(improved.soc, improved.sum_of_shortest);
+    EXPECT_EQ(static_cast<double>(improved.soc), improved.improvement.final_cost);
+    expectConflictFree(instance.map.track, mapfKinematics(), improved.itineraries, {},
+                       validation::ValidatorOptions::mapf());
+  }
 }
 
 }  // namespace

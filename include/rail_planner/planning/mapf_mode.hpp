@@ -82,6 +82,7 @@ struct MapfOptions {
   double improve_time_s = 0.0;
   std::uint64_t seed = 1;  ///< the improver's (and the restarts') seed
   std::size_t neighbourhood_size = 8;  ///< agents the improver re-plans together
+  std::size_t improve_iterations = 0;  ///< the improver's max_iterations (0: only the budget)
   /// The first solution's order (priorityOrder()): shortest first halves the
   /// excess over the sum of shortest paths of the id order on the dev maps
   /// (docs/plan_improver.md).
