@@ -321,7 +321,56 @@ StartResult FleetSession::start(const std::vector<planning::Request>& requests) 
   s.startedAfresh();
   result.status = call.status;
   result.message = call.message;
+  if (result.applied() && s.options.initial_improve_s > 0.0 && !std::isfinite(s.options.horizon_s) &&
+      !requests.empty()) {
+    improveFirstPlan(requests, result);
+  }
   return result;
+}
+
+// SessionOptions::initial_improve_s: the improver on the coordinator's first
+// plan; adopted through seed() (validated there) when it is cheaper.
+void FleetSession::improveFirstPlan(const std::vector<planning::Request>& requests, StartResult& result) {
+  Impl& s = *impl_;
+  const track::TrackMap& map = s.config.track;
+  planning::FleetPlan plan{{}, reservation::ReservationTable(map, s.config.kinematics)};
+  for (const planning::Request& q : requests) {
+    planning::RobotPlan robot;
+    robot.robot = q.robot;
+    robot.priority = q.priority;
+    const timing::Itinerary& it = s.coordinator.itinerary(q.robot);
+    const RobotStatus status = s.coordinator.status(q.robot);
+    if (status == RobotStatus::Planned) {
+      robot.status = planning::PlanStatus::Success;
+      robot.itinerary = it;
+      plan.reservations.reserve(it);
+    } else {
+      // Held or without a route: it stands at its start, as FleetPlanner's failures do.
+      robot.status = status == RobotStatus::NoRoute ? planning::PlanStatus::NoPath
+                                                    : planning::PlanStatus::WindowInfeasible;
+      const Time since = it.empty() ? q.release_time : it.visits.front().t_in;
+      robot.itinerary.robot = q.robot;
+      robot.itinerary.priority = q.priority;
+      robot.itinerary.visits = {timing::Visit{q.start, since, kInfiniteTime}};
+      robot.itinerary.departure = kInfiniteTime;
+      robot.itinerary.arrival = kInfiniteTime;
+      robot.itinerary.travel_time = 0.0;
+      plan.reservations.holdStation(q.robot, q.start, since);
+    }
+    plan.robots.push_back(std::move(robot));
+  }
+  planning::recountFigures(plan);
+  planning::TimeWindowPlanner planner(planning::TimeWindowPlanner::Configuration(map, s.config.kinematics));
+  planning::ImproverOptions options;
+  options.time_limit_s = s.options.initial_improve_s;
+  options.interrupt_flag = &s.stop;
+  result.improvement = planning::PlanImprover(planner).improve(requests, plan, options);
+  const planning::ImprovementStats& stats = result.improvement;
+  const bool cheaper = stats.final_failures < stats.first_failures ||
+                       (stats.final_failures == stats.first_failures && stats.final_cost < stats.first_cost - 1e-9);
+  if (!cheaper) return;
+  // seed() validates the plan and adopts it at the earliest start, as start() opened it.
+  result.improved = seed(plan, requests).applied();
 }
 
 SessionResult FleetSession::seed(const io::PlanDocument& plan, std::optional<Time> now) {

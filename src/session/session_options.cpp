@@ -41,6 +41,9 @@ std::vector<std::pair<std::string, std::string>> rangeProblems(const SessionOpti
   positive("ahead_tolerance_s", o.ahead_tolerance_s, false);
   positive("call_deadline_s", o.call_deadline_s, true);
   positive("planner_time_limit_s", o.planner_time_limit_s, true);
+  if (!std::isfinite(o.initial_improve_s) || o.initial_improve_s < 0.0) {
+    out.emplace_back("initial_improve_s", "must be a finite number >= 0, got " + number(o.initial_improve_s));
+  }
   return out;
 }
 

@@ -211,5 +211,68 @@ TEST(SessionSeedTest, SeedingWithAHorizonOpensTheWindowThen) {
   expectValid(session, "rolled past every arrival");
 }
 
+// SessionOptions::initial_improve_s: start() runs the improver on the
+// coordinator's first plan and holds the improved plan, validated, when it
+// is cheaper; 0 (the default) leaves the coordinator's plan as it is.
+TEST(SessionSeedTest, StartImprovesTheCoordinatorsFirstPlanWhenAsked) {
+  const auto config = track::loadWorkshopConfig(rail_planner::test::configFile("workshop_demo.yaml"));
+  const auto requests =
+      planning::loadFleetRequests(rail_planner::test::configFile("requests/demo_requests.yaml"), config);
+  const auto sumOfArrivals = [&](const FleetSession& session) {
+    double sum = 0.0;
+    for (const auto& q : requests) {
+      if (session.coordinator().status(q.robot) == RobotStatus::Planned) {
+        sum += session.coordinator().itinerary(q.robot).arrival;
+      }
+    }
+    return sum;
+  };
+  FleetSession plain(config);
+  const StartResult coordinated = plain.start(requests);
+  ASSERT_TRUE(coordinated.applied()) << coordinated.message;
+  EXPECT_FALSE(coordinated.improved);
+  EXPECT_EQ(coordinated.improvement.iterations, 0u);
+  const double coordinator_sum = sumOfArrivals(plain);
+
+  SessionOptions options;
+  options.initial_improve_s = 60.0;  // six robots: it stops once their 720 orders were tried
+  const auto run = [&] {
+    FleetSession session(config, options);
+    const StartResult result = session.start(requests);
+    return std::make_pair(std::move(session), result);
+  };
+  auto [improved, result] = run();
+  ASSERT_TRUE(result.applied()) << result.message;
+  SCOPED_TRACE(result.improvement.summary());
+  RecordProperty("improvement", result.improvement.summary());
+  expectValid(improved, "the improved first plan");
+  EXPECT_GT(result.improvement.iterations, 0u);
+  EXPECT_FALSE(result.improvement.interrupted);
+  EXPECT_NEAR(result.improvement.first_cost, coordinator_sum, 1e-6);
+  EXPECT_LE(result.improvement.final_cost, result.improvement.first_cost + 1e-9);
+  EXPECT_TRUE(result.improved);  // the demo's coordinated plan leaves room
+  EXPECT_NEAR(sumOfArrivals(improved), result.improvement.final_cost, 1e-6);
+  EXPECT_LT(sumOfArrivals(improved), coordinator_sum);
+  for (const auto& q : requests) {
+    const auto& it = improved.coordinator().itinerary(q.robot);
+    EXPECT_EQ(it.visits.front().station, q.start);
+    if (improved.coordinator().status(q.robot) == RobotStatus::Planned) EXPECT_EQ(it.visits.back().station, q.goal);
+  }
+  // Events apply to the improved fleet.
+  const auto& r1 = improved.coordinator().itinerary(1);
+  ASSERT_GT(r1.visits.size(), 3u);
+  const auto fault = improved.robotFault(1, r1.visits[2].t_in);
+  ASSERT_EQ(fault.status, SessionStatus::Ok) << fault.message;
+  expectValid(improved, "a fault after the improved first plan");
+
+  // The same seed, the same plan.
+  auto [again, again_result] = run();
+  EXPECT_DOUBLE_EQ(again_result.improvement.final_cost, result.improvement.final_cost);
+
+  SessionOptions bad;
+  bad.initial_improve_s = -1.0;
+  EXPECT_THROW(FleetSession(config, bad), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace rail_planner::session

@@ -234,6 +234,7 @@ class FleetSession {
   std::optional<localization::PlannedRoute> plannedRoute(common::RobotId robot) const;
 
  private:
+  void improveFirstPlan(const std::vector<planning::Request>& requests, StartResult& result);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -44,6 +44,12 @@ struct SessionOptions {
   bool bound_replanning_by_delay_waiting = true;
   /// CoordinatorOptions::verify_whole_fleet.
   bool verify_whole_fleet = false;
+  /// Wall clock for the anytime improver (planning::PlanImprover) on the
+  /// first coordination's plan (start()), s >= 0; 0: none (the default, so
+  /// that a node's start answers at once). Whole plans only (no horizon_s).
+  /// The improved plan is validated and adopted as seed() adopts a plan;
+  /// when it is no cheaper or not valid, the coordinator's plan stays.
+  double initial_improve_s = 0.0;
   /// The rail localizers of reportFix().
   localization::RailLocalizerOptions localizer;
 

@@ -5,6 +5,7 @@
 
 #include "rail_planner/coordination/coordinator.hpp"
 #include "rail_planner/localization/rail_localizer.hpp"
+#include "rail_planner/planning/plan_improver.hpp"
 #include "rail_planner/session/execution_monitor.hpp"
 
 namespace rail_planner::session {
@@ -51,6 +52,11 @@ struct StartResult {
   SessionStatus status = SessionStatus::Ok;
   std::string message;
   coordination::CoordinationReport report;  ///< before / after, conflicts, decisions
+  /// SessionOptions::initial_improve_s > 0: the improver on the
+  /// coordinator's plan (first and final Σ arrival); the session holds the
+  /// improved plan when `improved` (report.after stays the coordinator's).
+  planning::ImprovementStats improvement;
+  bool improved = false;
 
   bool applied() const {
     return status == SessionStatus::Ok || status == SessionStatus::DeadlineExceeded ||
