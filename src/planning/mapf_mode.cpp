@@ -95,6 +95,7 @@ MapfResult solveMapf(const track::MovingAiMap& map, const std::vector<track::Sce
   fleet_options.unplanned_starts = options.unplanned_starts;
   fleet_options.seed = options.seed;
   fleet_options.order_rule = options.order_rule;
+  fleet_options.fail_fast = true;
   FleetPlan plan = planner.plan(requests, fleet_options);
   const double first_runtime_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -108,6 +109,7 @@ MapfResult solveMapf(const track::MovingAiMap& map, const std::vector<track::Sce
     improver_options.interrupt_flag = options.interrupt_flag;
     improver_options.seed = options.seed;
     improver_options.neighbourhood_size = options.neighbourhood_size;
+    improver_options.max_iterations = options.improve_iterations;
     if (improver_options.time_limit_s > 0.0) {
       improvement = PlanImprover(planner.planner()).improve(requests, plan, improver_options);
     }
