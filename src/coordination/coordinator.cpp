@@ -39,6 +39,29 @@ struct Coordinator::State : internal::FleetState {
 
 namespace {
 
+/// A fault's place must be on the map: a station, or a segment with an end to drive toward and an offset on it.
+void checkStopPlace(const track::TrackMap& map, const StopPlace& where) {
+  const bool at_station = where.station != kNoStation;
+  const bool on_segment = where.segment != common::kNoSegment;
+  if (at_station == on_segment) {
+    throw std::invalid_argument(std::string("[Coordinator::robotFault] a place is a station or a segment, not ") +
+                                (at_station ? "both" : "neither"));
+  }
+  if (at_station) {
+    map.station(where.station);  // std::out_of_range outside the map
+    return;
+  }
+  const track::Segment& segment = map.segment(where.segment);  // std::out_of_range
+  if (where.toward != segment.a && where.toward != segment.b) {
+    throw std::invalid_argument("[Coordinator::robotFault] station index " + std::to_string(where.toward) +
+                                " is not an end of segment " + std::to_string(where.segment));
+  }
+  if (!std::isfinite(where.offset_m) || where.offset_m < 0.0 || where.offset_m > segment.length_m) {
+    throw std::invalid_argument("[Coordinator::robotFault] offset " + std::to_string(where.offset_m) +
+                                " m is outside the segment (0 to " + std::to_string(segment.length_m) + " m)");
+  }
+}
+
 /// An event call at `now` (after its input checks): the time moves on
 /// (@throw std::invalid_argument when it goes back), its context is made.
 EventContext startEvent(internal::FleetState& s, Time now, const char* method, std::string title) {
@@ -242,15 +265,16 @@ EventResult Coordinator::robotLate(RobotId robot, StationIndex where, Duration d
   return std::move(cx.result);
 }
 
-EventResult Coordinator::robotFault(RobotId robot, Time now) {
+EventResult Coordinator::robotFault(RobotId robot, Time now, const std::optional<StopPlace>& where) {
   State& s = *state_;
   RobotRecord& x = s.record(robot, "robotFault");
   if (x.status == RobotStatus::Faulted) {
     throw std::invalid_argument("[Coordinator::robotFault] robot " + std::to_string(robot) +
                                 " is already faulted");
   }
+  if (where) checkStopPlace(*s.map, *where);
   EventContext cx = startEvent(s, now, "robotFault", s.text.faultEvent(robot, now));
-  Cascade(s).fault(x, cx);
+  Cascade(s).fault(x, cx, where);
   return std::move(cx.result);
 }
 

@@ -177,9 +177,24 @@ class Coordinator {
    * A robot breaks down where it is at `now`: priority 0, the station zone or
    * segment it is on closed (timing::Closure with cause = robot) until
    * faultCleared(); every robot whose plan crosses it is re-coordinated.
-   * @throw std::invalid_argument on an unknown or already faulted robot, or a time going back
+   *
+   * With `where` (the robot's own report) it is stopped there, whatever its
+   * plan says. In a station zone: that zone is closed too. On a segment: the
+   * segment is closed (from when the robots ahead of it in its direction
+   * have driven off it), and so is the zone of either end station its body
+   * still reaches into; its plan ends with the last visit it has begun
+   * (never open-ended); after faultCleared() it drives on into `toward` once
+   * that zone is free (the segment closed until its rear is in that zone,
+   * the zone behind it until its rear has left it) and is planned from
+   * there.
+   * @throw std::invalid_argument on an unknown or already faulted robot, a
+   *        time going back, a place that is both or neither a station and a
+   *        segment, a `toward` that is not an end of the segment, an offset
+   *        that is not finite or outside [0, length]
+   * @throw std::out_of_range on a station or segment outside the map
    */
-  EventResult robotFault(common::RobotId robot, common::Time now);
+  EventResult robotFault(common::RobotId robot, common::Time now,
+                         const std::optional<StopPlace>& where = std::nullopt);
 
   /**
    * The fault is cleared: its closures are lifted, it gets its priority back

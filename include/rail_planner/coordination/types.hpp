@@ -124,6 +124,33 @@ struct EventResult {
   std::vector<common::RobotId> replanned() const;
 };
 
+/**
+ * Where a robot says it stands when it breaks down (Coordinator::robotFault()):
+ * in a station zone, or on a segment with its centre `offset_m` metres past
+ * the end it comes from, driving toward `toward`. Its body (L_a long) closes
+ * the segment and every station zone it reaches into (L_n long, centred on
+ * the station).
+ */
+struct StopPlace {
+  common::StationIndex station = common::kNoStation;  ///< in this zone (on a segment: kNoStation)
+  common::SegmentIndex segment = common::kNoSegment;  ///< or on this segment
+  common::StationIndex toward = common::kNoStation;   ///< the end of `segment` it drives toward
+  double offset_m = 0.0;                               ///< its centre, metres past the other end
+
+  static StopPlace atStation(common::StationIndex station) {
+    StopPlace p;
+    p.station = station;
+    return p;
+  }
+  static StopPlace onSegment(common::SegmentIndex segment, common::StationIndex toward, double offset_m) {
+    StopPlace p;
+    p.segment = segment;
+    p.toward = toward;
+    p.offset_m = offset_m;
+    return p;
+  }
+};
+
 /// A robot's plan as Coordinator::adopt() takes it.
 struct AdoptedRobot {
   /// The robot's task: start = the first visit's station, goal, priority (>= 1),

@@ -406,6 +406,13 @@ void Cascade::stuckOnSegment(RobotRecord& r, const timing::Itinerary& piece, com
   closure.cause = id;
   f_.table.removeClosures(id);
   f_.table.addClosure(closure);
+  if (r.stop_behind != common::kNoStation) {
+    // Stopped at a reported place with its rear in the zone behind: that stays closed too.
+    timing::Closure behind = closure;
+    behind.resource = timing::Closure::Resource::Station;
+    behind.index = r.stop_behind;
+    f_.table.addClosure(behind);
+  }
   r.itinerary = piece;
   r.status = RobotStatus::Stranded;
   r.strategy = Strategy::Forced;

@@ -86,7 +86,8 @@ class Cascade {
 
   /// A robot breaks down where it is: stopped, its track closed, everyone
   /// meeting it re-coordinated (robotFault()).
-  void fault(RobotRecord& x, EventContext& cx);
+  /// A fault where the plan has it at cx.time(), or at `where` (its own report).
+  void fault(RobotRecord& x, EventContext& cx, const std::optional<StopPlace>& where = std::nullopt);
 
   /// Re-coordinates the queued robots in rank order against the table (see
   /// coordinator.hpp). The queued robots' full plans must not be in the

@@ -79,7 +79,7 @@ void Cascade::coordinateFleet(CoordinationReport& report) {
 
 // ------------------------------------------------------------- events ----
 
-void Cascade::fault(RobotRecord& x, EventContext& cx) {
+void Cascade::fault(RobotRecord& x, EventContext& cx, const std::optional<StopPlace>& where) {
   const RobotId robot = x.request.robot;
   const Time now = cx.time();
   const Time arrival_before = x.itinerary.arrival;
@@ -90,7 +90,9 @@ void Cascade::fault(RobotRecord& x, EventContext& cx) {
     x.stranded_by = -1;
     return;
   }
-  const Stop stop = f_.stopAt(x, now);
+  x.stop_behind = common::kNoStation;
+  Stop stop = f_.stopAt(x, now);
+  if (where) f_.placeStop(x, now, *where, stop);  // where it says it is, not where its plan has it
   f_.table.removeClosures(robot);  // a stop on a segment before: its closure is redone
   x.itinerary = stop.itinerary;
   x.status = RobotStatus::Faulted;
@@ -268,6 +270,17 @@ std::optional<Anchor> Cascade::resumeFrom(RobotRecord& r, std::vector<StationInd
   rest.until = arrive + f_.model.bodyLag(timing::PassKind::Straight);
   rest.cause = r.request.robot;
   f_.table.addClosure(rest);
+  if (r.stop_behind != common::kNoStation) {
+    // Its rear is still in the zone behind it until it has driven on that far.
+    timing::Closure behind;
+    behind.resource = timing::Closure::Resource::Station;
+    behind.index = r.stop_behind;
+    behind.from = r.stop_closure_from;
+    behind.until = arrive - r.stop_remaining + r.stop_behind_clear;
+    behind.cause = r.request.robot;
+    f_.table.addClosure(behind);
+    r.stop_behind = common::kNoStation;
+  }
   r.pieces.push_back(r.itinerary);
   anchor.station = r.stop_next;
   anchor.t_in = arrive;

@@ -337,6 +337,74 @@ Stop FleetState::stopAt(RobotRecord& r, Time t) const {
   return stop;
 }
 
+void FleetState::placeStop(RobotRecord& r, Time t, const StopPlace& where, Stop& stop) const {
+  const RobotId id = r.request.robot;
+  const auto closeStation = [&](StationIndex s, Time from) {
+    for (const auto& c : stop.closures) {
+      if (c.resource == timing::Closure::Resource::Station && c.index == s) return;
+    }
+    timing::Closure c;
+    c.resource = timing::Closure::Resource::Station;
+    c.index = s;
+    c.from = from;
+    c.cause = id;
+    stop.closures.push_back(c);
+  };
+  if (where.station != kNoStation) {
+    // In a zone: that zone is closed as well as what the plan has it on.
+    closeStation(where.station, t);
+    if (r.stopped_on_segment && r.stop_next == where.station) r.stop_remaining = 0.0;
+    return;
+  }
+  const track::Segment& segment = map->segment(where.segment);
+  const StationIndex to = where.toward;
+  const StationIndex from = segment.a == to ? segment.b : segment.a;
+  const double half_zone = 0.5 * kinematics.station_zone_m;
+  const double half_body = 0.5 * kinematics.robot_length_m;
+  const double v = kinematics.straight_speed_mps;
+  const double rear = where.offset_m - half_body;
+  const double front = where.offset_m + half_body;
+  // Its own plan ends with the last visit it has begun, never open-ended:
+  // it is not standing in that zone (if its body still is, the closure below says so).
+  auto& last = stop.itinerary.visits.back();
+  if (last.t_out == kInfiniteTime) {
+    const Duration least = stop.itinerary.visits.size() == 1 ? model.startExit() : model.goalEntry();
+    last.t_out = std::max(t, last.t_in + least);
+  }
+  stop.closures.clear();
+  // Robots ahead of it in its direction (front out of `from`'s zone before it) drive off first.
+  const Time entered = t - std::max(0.0, front - half_zone) / v;
+  timing::Closure c;
+  c.resource = timing::Closure::Resource::Segment;
+  c.index = where.segment;
+  c.from = closureStart(where.segment, from, entered, t, id);
+  c.cause = id;
+  stop.closures.push_back(c);
+  if (rear < half_zone) closeStation(from, t);
+  if (front > segment.length_m - half_zone) closeStation(to, t);
+  r.stopped_on_segment = true;
+  r.stop_next = to;
+  r.stop_segment = where.segment;
+  r.stop_remaining = std::max(0.0, segment.length_m - half_zone - front) / v;
+  r.stop_time = t;
+  r.stop_closure_from = c.from;
+  r.stop_behind = rear < half_zone ? from : kNoStation;
+  r.stop_behind_clear = std::max(0.0, half_zone - rear) / v;
+  // It carries on from the station ahead: along the route it meant to drive
+  // when that drives this segment this way, else from there alone.
+  const auto full = r.intended_route.empty() ? r.itinerary.route() : r.intended_route;
+  std::vector<StationIndex> rest{to};
+  if (!full.empty() && full.front() == to) rest = full;  // trimmed to the station ahead already (stopAt())
+  for (std::size_t i = 0; i + 1 < full.size(); ++i) {
+    if (full[i] == from && full[i + 1] == to) {
+      rest.assign(full.begin() + static_cast<std::ptrdiff_t>(i + 1), full.end());
+      break;
+    }
+  }
+  r.intended_route = std::move(rest);
+  fillItineraryMetrics(*map, model, stop.itinerary, r.request.release_time, occupancy.get());
+}
+
 std::vector<RobotId> FleetState::robotsMeeting(const timing::Closure& closure) const {
   std::vector<RobotId> out;
   const Duration tol = common::kTimeEpsilon;

@@ -55,6 +55,10 @@ struct RobotRecord {
   common::Duration stop_remaining = 0.0;
   common::Time stop_time = 0.0;
   common::Time stop_closure_from = 0.0;  ///< from when its segment is closed (robots ahead drive off first)
+  /// Stopped (at a reported place) with its rear still in the zone it came
+  /// from: that station, and how long it drives on before its rear is out.
+  common::StationIndex stop_behind = common::kNoStation;
+  common::Duration stop_behind_clear = 0.0;
   common::RobotId stranded_by = -1;
 
   /// It can no longer change its plan (faulted, stranded, without a route).
@@ -179,6 +183,11 @@ struct FleetState {
   /// body covers is closed from `t` on, with the robot as the cause. Records
   /// the stop on the robot; the table is not changed.
   Stop stopAt(RobotRecord& r, common::Time t) const;
+  /// Moves a stop (stopAt() at the same `t`) to where the robot reports it
+  /// stands (Coordinator::robotFault()): the closures become what its body
+  /// covers there, the stop on open track is recorded from there, and its
+  /// itinerary is no longer open-ended where it is not.
+  void placeStop(RobotRecord& r, common::Time t, const StopPlace& where, Stop& stop) const;
   /// The robots (other than the cause) whose reservations meet a closure.
   std::vector<common::RobotId> robotsMeeting(const timing::Closure& closure) const;
 };
