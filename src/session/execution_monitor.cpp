@@ -66,7 +66,9 @@ RailPosition RailPosition::onSegmentFrom(const track::TrackMap& map, common::Seg
     throw std::invalid_argument("[RailPosition::onSegmentFrom] station index " + std::to_string(from) +
                                 " is not an end of segment " + std::to_string(segment));
   }
-  return onSegment(segment, from == s.a ? offset_past_from_m : s.length_m - offset_past_from_m);
+  RailPosition p = onSegment(segment, from == s.a ? offset_past_from_m : s.length_m - offset_past_from_m);
+  p.toward = from == s.a ? s.b : s.a;
+  return p;
 }
 
 RailPosition RailPosition::fromEstimate(const localization::RailEstimate& estimate, const track::TrackMap& map) {

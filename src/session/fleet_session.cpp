@@ -196,6 +196,58 @@ struct FleetSession::Impl {
     return std::nullopt;
   }
 
+  /// A reported position as the coordinator's place of a stop, or why not.
+  struct FoundPlace {
+    std::optional<coordination::StopPlace> place;
+    std::string error;
+    explicit operator bool() const { return place.has_value(); }
+  };
+  FoundPlace stopPlace(RobotId robot, const RailPosition& where) const {
+    const track::TrackMap& map = config.track;
+    const bool at_station = where.station != common::kNoStation;
+    const bool on_segment = where.segment != common::kNoSegment;
+    if (at_station == on_segment) {
+      return {std::nullopt, std::string("fault position: a station or a segment, not ") +
+                                (at_station ? "both" : "neither")};
+    }
+    if (at_station) {
+      if (where.station >= map.stationCount()) {
+        return {std::nullopt, "fault position: station index " + std::to_string(where.station) +
+                                  " is outside the map"};
+      }
+      return {coordination::StopPlace::atStation(where.station), {}};
+    }
+    if (where.segment >= map.segmentCount()) {
+      return {std::nullopt, "fault position: segment index " + std::to_string(where.segment) +
+                                " is outside the map"};
+    }
+    const track::Segment& segment = map.segment(where.segment);
+    if (!std::isfinite(where.offset_m) || where.offset_m < 0.0 || where.offset_m > segment.length_m) {
+      return {std::nullopt, "fault position: offset " + fmt(where.offset_m) + " m is outside the segment (0 to " +
+                                fmt(segment.length_m) + " m)"};
+    }
+    StationIndex toward = where.toward;
+    if (toward == common::kNoStation) {
+      // Not stated: the way its plan drives the segment.
+      const auto route = coordinator.itinerary(robot).route();
+      for (std::size_t i = 0; i + 1 < route.size() && toward == common::kNoStation; ++i) {
+        if (route[i] == segment.a && route[i + 1] == segment.b) toward = segment.b;
+        if (route[i] == segment.b && route[i + 1] == segment.a) toward = segment.a;
+      }
+      if (toward == common::kNoStation) {
+        return {std::nullopt, "fault position: segment " + stationText(segment.a) + " - " + stationText(segment.b) +
+                                  " without a direction, and robot " + std::to_string(robot) +
+                                  "'s plan does not drive it"};
+      }
+    }
+    if (toward != segment.a && toward != segment.b) {
+      return {std::nullopt, "fault position: " + stationText(toward) + " is not an end of segment " +
+                                stationText(segment.a) + " - " + stationText(segment.b)};
+    }
+    const double past = toward == segment.b ? where.offset_m : segment.length_m - where.offset_m;
+    return {coordination::StopPlace::onSegment(where.segment, toward, past), {}};
+  }
+
   // ------------------------------------------------------------- calls --
 
   /// Runs one coordinating call within the budget; the coordinator's own
@@ -475,13 +527,19 @@ SessionResult FleetSession::robotLate(RobotId robot, StationIndex where, Duratio
   return s.coordinate([&] { return s.coordinator.robotLate(robot, where, delay, now); });
 }
 
-SessionResult FleetSession::robotFault(RobotId robot, Time now) {
+SessionResult FleetSession::robotFault(RobotId robot, Time now, const std::optional<RailPosition>& where) {
   Impl& s = *impl_;
   if (const auto bad = s.checkEvent(robot, now)) return *bad;
   if (s.coordinator.status(robot) == RobotStatus::Faulted) {
     return rejected("robot " + std::to_string(robot) + " is already faulted");
   }
-  return s.coordinate([&] { return s.coordinator.robotFault(robot, now); });
+  std::optional<coordination::StopPlace> place;
+  if (where) {
+    const auto found = s.stopPlace(robot, *where);
+    if (!found) return rejected(found.error);
+    place = found.place;
+  }
+  return s.coordinate([&] { return s.coordinator.robotFault(robot, now, place); });
 }
 
 SessionResult FleetSession::faultCleared(RobotId robot, Time now) {

@@ -6,4 +6,5 @@ rail_planner_add_test(session_test SOURCES
   session_horizon_test.cpp
   seed_test.cpp
   scenario_run_test.cpp
-  robot_choice_test.cpp)
+  robot_choice_test.cpp
+  fault_position_test.cpp)

@@ -21,6 +21,9 @@ struct RailPosition {
   common::StationIndex station = common::kNoStation;  ///< at this station (segment: kNoSegment)
   common::SegmentIndex segment = common::kNoSegment;  ///< or on this segment
   double offset_m = 0.0;  ///< on the segment, from its station `a` (TrackMap::Segment::a), in [0, length]
+  /// On a segment: the end it drives toward, when known (onSegmentFrom():
+  /// the end other than `from`); kNoStation: not stated.
+  common::StationIndex toward = common::kNoStation;
 
   /// @return a position at a station
   static RailPosition atStation(common::StationIndex station);
@@ -33,7 +36,7 @@ struct RailPosition {
    * @param segment the segment
    * @param from the station of the segment it is measured from
    * @param offset_past_from_m metres past `from`
-   * @return the position (offset from the segment's station a)
+   * @return the position (offset from the segment's station a), driving toward the other end
    * @throw std::out_of_range on a segment outside the map
    * @throw std::invalid_argument when `from` is not an end of the segment
    */

@@ -136,12 +136,20 @@ class FleetSession {
   SessionResult robotLate(common::RobotId robot, common::StationIndex where, common::Duration delay,
                           std::optional<common::Time> now = std::nullopt);
   /**
-   * A robot breaks down where it is (Coordinator::robotFault()).
+   * A robot breaks down where it is (Coordinator::robotFault()): where its
+   * plan has it at `now`, or where it says it is. On a segment it is taken
+   * as standing there (the segment and the zones its body reaches into
+   * closed) and, once cleared, drives on toward `where.toward` (when not
+   * stated: the way its plan drives that segment).
    * @param robot a robot that is not faulted
    * @param now when
-   * @return the changes; OutOfOrder or Rejected (nothing changed) otherwise
+   * @param where its own report of where it stands (a station, or a segment and offset)
+   * @return the changes; OutOfOrder or Rejected (nothing changed) otherwise,
+   *         e.g. a place outside the map, an offset off its segment, a
+   *         segment without a direction that its plan does not drive
    */
-  SessionResult robotFault(common::RobotId robot, common::Time now);
+  SessionResult robotFault(common::RobotId robot, common::Time now,
+                           const std::optional<RailPosition>& where = std::nullopt);
   /**
    * A fault is cleared (Coordinator::faultCleared()).
    * @param robot a faulted robot
