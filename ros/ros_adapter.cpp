@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -146,9 +147,20 @@ void RosAdapter::onStatus(const rail_planner::RobotStatus::ConstPtr& msg) {
   const auto& where = report->position;
   SessionResult result;
   switch (report->condition) {
-    case RobotCondition::Fault:
-      result = session_.robotFault(report->robot, report->time);
+    case RobotCondition::Fault: {
+      // Where it says it stands, when it says so (else where its plan has it).
+      std::optional<rp::session::RailPosition> at;
+      if (where.kind != Kind::Unknown) {
+        const auto position = toSessionPosition(where, session_.map());
+        if (!position) {
+          ROS_WARN("%s: %s", what.c_str(), position.error().c_str());
+          return;
+        }
+        at = *position;
+      }
+      result = session_.robotFault(report->robot, report->time, at);
       break;
+    }
     case RobotCondition::Cleared:
       result = session_.faultCleared(report->robot, report->time);
       break;
