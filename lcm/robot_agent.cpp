@@ -10,6 +10,7 @@
 
 #include "lcm_channels.hpp"
 #include "lcm_conversions.hpp"
+#include "rail_planner/timing/window_model.hpp"
 #include "rail_planner_adapters/wire_codes.hpp"
 
 namespace rail_planner_lcm {
@@ -62,6 +63,10 @@ RobotAgent::RobotAgent(const rail_planner::track::WorkshopConfig& workshop, Robo
     throw std::invalid_argument("[RobotAgent] the TDOA rate must be finite and >= 0");
   }
   checkNonNegative(options_.fault_at_s, "the fault time");
+  checkNonNegative(options_.fault_after_departure_s, "the fault time after departure");
+  if (options_.fault_at_s && options_.fault_after_departure_s) {
+    throw std::invalid_argument("[RobotAgent] a fault time after the first reservation or after departure, not both");
+  }
   checkNonNegative(options_.repair_after_s, "the repair time");
   if (options_.tdoa_rate_hz > 0.0) {
     tag_.emplace(options_.anchors, options_.uwb_sigma_m, options_.tag_height_m,
@@ -117,6 +122,11 @@ void RobotAgent::onReservation(const lcm::ReceiveBuffer* /*buffer*/, const std::
   plan_id_ = plan_id;
   ++taken_;
   if (!first_plan_at_) first_plan_at_ = now;
+  if (!departs_at_ && itinerary.visits.size() > 1) {
+    // Its centre starts to move t_0 before its rear leaves the first zone.
+    const rail_planner::timing::WindowModel model(workshop_->kinematics);
+    departs_at_ = std::max(now, itinerary.visits.front().t_out - model.startExit());
+  }
   // Late against the new plan too: the planner knows that delay already (it
   // planned from our last report); report again only when it grows by
   // another tolerance, not once per plan (that would replan in a loop).
@@ -176,8 +186,11 @@ void RobotAgent::publishTdoa() {
 double RobotAgent::step() {
   const double now = std::max(planNow(), model_.time());
   double due = kInfiniteTime;  // the next fault or repair
-  if (first_plan_at_ && options_.fault_at_s && !faulted_at_) {
-    const double at = *first_plan_at_ + *options_.fault_at_s;
+  std::optional<double> fault_due;
+  if (first_plan_at_ && options_.fault_at_s) fault_due = *first_plan_at_ + *options_.fault_at_s;
+  if (departs_at_ && options_.fault_after_departure_s) fault_due = *departs_at_ + *options_.fault_after_departure_s;
+  if (fault_due && !faulted_at_) {
+    const double at = *fault_due;
     if (now >= at) {
       model_.fault(now);
       faulted_at_ = now;

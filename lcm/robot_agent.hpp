@@ -24,6 +24,10 @@ struct RobotAgentOptions {
   rail_planner::sim::MotionOptions motion;  ///< speed noise, seed, late tolerance
   /// Breaks down this many seconds after its first reservation arrived (nullopt: never).
   std::optional<double> fault_at_s;
+  /// Or: breaks down this many seconds after it first sets off (the planned
+  /// departure of its first reservation that leaves its station), so that
+  /// where it stops does not depend on when its tasks came (nullopt: never).
+  std::optional<double> fault_after_departure_s;
   /// Repaired this many seconds after it broke down (nullopt: never).
   std::optional<double> repair_after_s;
   rail_planner::uwb::AnchorTable anchors;  ///< its UWB anchors (ids as the planner's table)
@@ -104,6 +108,7 @@ class RobotAgent {
   std::optional<std::int64_t> plan_id_;
   std::optional<std::int64_t> refused_id_;  ///< the last plan it could not take (warned once)
   std::optional<double> first_plan_at_;      ///< plan time its first reservation arrived
+  std::optional<double> departs_at_;         ///< plan time it first sets off (its first moving reservation)
   std::optional<double> faulted_at_;
   bool repaired_ = false;
   bool was_late_ = false;

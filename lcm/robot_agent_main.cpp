@@ -1,5 +1,6 @@
 // rail_planner_robot: one simulated robot as its own process on LCM.
-//   rail_planner_robot --id N --config FILE --lcm-url URL [--fault-at T --repair-after S] [--seed S] ...
+//   rail_planner_robot --id N --config FILE --lcm-url URL [--fault-at T | --fault-after-departure T]
+//                      [--repair-after S] [--seed S] ...
 // Stops cleanly on SIGTERM or SIGINT (exit 0).
 #include <algorithm>
 #include <atomic>
@@ -38,6 +39,7 @@ int main(int argc, char** argv) {
   std::string url;
   std::string anchors_file;
   double fault_at = -1.0;
+  double fault_after_departure = -1.0;
   double repair_after = -1.0;
   std::int64_t seed = -1;
   double late_tolerance = -1.0;
@@ -46,6 +48,9 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_file, "workshop YAML file")->required()->check(CLI::ExistingFile);
   app.add_option("--lcm-url", url, "LCM URL, e.g. udpm://239.255.76.67:7667?ttl=0")->required();
   app.add_option("--fault-at", fault_at, "break down this many seconds after the first reservation");
+  app.add_option("--fault-after-departure", fault_after_departure,
+                 "or: break down this many seconds after it first sets off")
+      ->excludes("--fault-at");
   app.add_option("--repair-after", repair_after, "repaired this many seconds after breaking down");
   app.add_option("--seed", seed, "seed of the speed and UWB noise (default: the robot id)");
   app.add_option("--rate", options.state_rate_hz, "robot_state_t per second")->capture_default_str();
@@ -68,6 +73,7 @@ int main(int argc, char** argv) {
     options.motion.late_tolerance_s =
         late_tolerance > 0.0 ? late_tolerance : rail_planner::session::sessionOptions(workshop).late_tolerance_s;
     if (fault_at >= 0.0) options.fault_at_s = fault_at;
+    if (fault_after_departure >= 0.0) options.fault_after_departure_s = fault_after_departure;
     if (repair_after >= 0.0) options.repair_after_s = repair_after;
     options.anchors = anchors_file.empty() ? rail_planner::sim::anchorsAroundTrack(workshop.track)
                                            : rail_planner::uwb::loadAnchorsCsv(anchors_file);

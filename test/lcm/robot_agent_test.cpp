@@ -213,6 +213,27 @@ TEST_F(RobotAgentTest, ItBreaksDownIsRepairedAndReportsThatItIsLate) {
   EXPECT_TRUE(agent.state().arrived);
 }
 
+TEST_F(RobotAgentTest, ItCanBreakDownSoLongAfterItSetsOff) {
+  options.motion.speed_noise = 0.0;
+  options.tdoa_rate_hz = 0.0;
+  options.fault_after_departure_s = 2.5;  // it sets off at 2005 (plan 5): breaks down 2.5 m out
+  RobotAgent agent(workshop, options, lcm, clock);
+  rail_planner_adapters::ReservedPlan parked = plan(4, 15.0);
+  parked.itinerary.visits = {{0, 0.0, rp::common::kInfiniteTime}};  // parked at home: it does not set off
+  send(parked);
+  runUntil(agent, 2003.0);
+  send(plan(5, 15.0));
+  runUntil(agent, 2012.0);
+  std::vector<RobotReport> faults;
+  for (const auto& r : reports()) {
+    if (r.condition == RobotCondition::Fault) faults.push_back(r);
+  }
+  ASSERT_EQ(faults.size(), 1u);
+  EXPECT_NEAR(faults[0].time + kPlannerEpoch, 2007.5, 0.051);
+  EXPECT_NEAR(along(faults[0]), 2.5, 0.051);
+  EXPECT_EQ(faults[0].position.kind, rail_planner_adapters::RailPosition::Kind::OnSegment);
+}
+
 TEST_F(RobotAgentTest, BadOptionsAreRefused) {
   options.robot = 99;
   EXPECT_THROW(RobotAgent(workshop, options, lcm, clock), std::invalid_argument);
@@ -221,6 +242,9 @@ TEST_F(RobotAgentTest, BadOptionsAreRefused) {
   EXPECT_THROW(RobotAgent(workshop, options, lcm, clock), std::invalid_argument);
   options.state_rate_hz = 10.0;
   options.fault_at_s = -1.0;
+  EXPECT_THROW(RobotAgent(workshop, options, lcm, clock), std::invalid_argument);
+  options.fault_at_s = 1.0;
+  options.fault_after_departure_s = 1.0;  // one or the other
   EXPECT_THROW(RobotAgent(workshop, options, lcm, clock), std::invalid_argument);
 }
 
