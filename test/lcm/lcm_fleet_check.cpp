@@ -10,6 +10,7 @@
 #include <cmath>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
 
+#include "fleet_checks.hpp"
 #include "lcm_channels.hpp"
 #include "lcm_conversions.hpp"
 #include "rail_planner/coordination/coordinator.hpp"
@@ -39,19 +41,6 @@ double unixNow() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-/// The station zones a reported body touches (centre ± L_a/2 against zones of L_n).
-std::set<rp::common::StationIndex> zonesOf(const RobotReport& r, const rp::track::WorkshopConfig& w) {
-  if (r.position.kind == RailPosition::Kind::AtStation) return {r.position.station};
-  std::set<rp::common::StationIndex> zones;
-  if (r.position.kind != RailPosition::Kind::OnSegment) return zones;  // not stated (driving into a plan's start)
-  const double half_body = 0.5 * w.kinematics.robot_length_m;
-  const double half_zone = 0.5 * w.kinematics.station_zone_m;
-  const double length = w.track.segment(r.position.segment).length_m;
-  if (r.position.offset_m - half_body < half_zone - 1e-6) zones.insert(r.position.from);
-  if (r.position.offset_m + half_body > length - half_zone + 1e-6) zones.insert(r.position.to);
-  return zones;
-}
-
 bool sameVisits(const rp::timing::Itinerary& a, const rp::timing::Itinerary& b) {
   if (a.visits.size() != b.visits.size()) return false;
   for (std::size_t i = 0; i < a.visits.size(); ++i) {
@@ -61,11 +50,6 @@ bool sameVisits(const rp::timing::Itinerary& a, const rp::timing::Itinerary& b) 
   }
   return true;
 }
-
-struct Interval {
-  rp::common::RobotId robot;
-  double begin, end;
-};
 
 /// The planner stand-in and the recorder.
 class Planner {
@@ -94,7 +78,15 @@ class Planner {
     reports_[report->robot].push_back(*report);
     const double now = std::max(report->time, coordinator_.now());
     if (report->condition == RobotCondition::Fault) {
-      react(coordinator_.robotFault(report->robot, now), report->robot);
+      // Where it says it stands, as the node takes it.
+      std::optional<rp::coordination::StopPlace> where;
+      if (report->position.kind == RailPosition::Kind::AtStation) {
+        where = rp::coordination::StopPlace::atStation(report->position.station);
+      } else if (report->position.kind == RailPosition::Kind::OnSegment) {
+        where = rp::coordination::StopPlace::onSegment(report->position.segment, report->position.to,
+                                                       report->position.offset_m);
+      }
+      react(coordinator_.robotFault(report->robot, now, where), report->robot);
       faults_.insert(report->robot);
     } else if (report->condition == RobotCondition::Cleared) {
       react(coordinator_.faultCleared(report->robot, now), report->robot);
@@ -124,51 +116,8 @@ class Planner {
       EXPECT_EQ(last.position.kind, RailPosition::Kind::AtStation) << robot;
       EXPECT_EQ(last.position.station, coordinator_.itinerary(robot).goal()) << "robot " << robot << " is not at its goal";
     }
-    // Zones held and segments driven, from consecutive reports that agree
-    // (so at most one report period short of what the robots did).
-    std::map<rp::common::StationIndex, std::vector<Interval>> zones;
-    std::map<std::pair<rp::common::SegmentIndex, rp::common::StationIndex>, std::vector<Interval>> driving;
-    for (const auto& [robot, reports] : reports_) {
-      for (std::size_t i = 0; i + 1 < reports.size(); ++i) {
-        const auto& a = reports[i];
-        const auto& b = reports[i + 1];
-        EXPECT_LE(a.time, b.time) << "robot " << robot << " reports out of order";
-        const auto za = zonesOf(a, w);
-        for (const auto z : zonesOf(b, w)) {
-          if (za.count(z)) zones[z].push_back({robot, a.time, b.time});
-        }
-        if (a.position.kind == RailPosition::Kind::OnSegment && b.position.kind == RailPosition::Kind::OnSegment &&
-            a.position.segment == b.position.segment && a.position.from == b.position.from) {
-          driving[{a.position.segment, a.position.from}].push_back({robot, a.time, b.time});
-        }
-      }
-    }
-    int zone_checks = 0;
-    for (const auto& [zone, intervals] : zones) {
-      for (const auto& x : intervals) {
-        for (const auto& y : intervals) {
-          if (x.robot >= y.robot) continue;
-          ++zone_checks;
-          EXPECT_FALSE(x.begin < y.end - 1e-3 && y.begin < x.end - 1e-3)
-              << "robots " << x.robot << " and " << y.robot << " both in the zone of station "
-              << w.track.station(zone).id << " during [" << std::max(x.begin, y.begin) << ", "
-              << std::min(x.end, y.end) << "] s";
-        }
-      }
-    }
-    EXPECT_GT(zone_checks, 0) << "no two robots ever used one zone: the scenario checks nothing";
-    for (const auto& [key, intervals] : driving) {
-      const auto& s = w.track.segment(key.first);
-      const auto opposite = driving.find({key.first, key.second == s.a ? s.b : s.a});
-      if (opposite == driving.end()) continue;
-      for (const auto& x : intervals) {
-        for (const auto& y : opposite->second) {
-          EXPECT_FALSE(x.robot != y.robot && x.begin < y.end && y.begin < x.end)
-              << "robots " << x.robot << " and " << y.robot << " head-on on segment " << w.track.station(s.a).id
-              << "-" << w.track.station(s.b).id;
-        }
-      }
-    }
+    EXPECT_GT(test::expectNoSharedZoneNorHeadOn(reports_, w), 0)
+        << "no two robots ever used one zone: the scenario checks nothing";
     // The robots that never broke down followed their reservations.
     const rp::session::ExecutionMonitor monitor(w.track, w.kinematics, 1.0, 1.0);
     for (const auto& [robot, reports] : reports_) {
@@ -242,7 +191,7 @@ class Planner {
   rp::coordination::Coordinator coordinator_;
   std::map<rp::common::RobotId, std::int64_t> plan_ids_;
   std::map<rp::common::RobotId, std::vector<std::pair<double, rp::timing::Itinerary>>> history_;
-  std::map<rp::common::RobotId, std::vector<RobotReport>> reports_;
+  test::Reports reports_;
   std::set<rp::common::RobotId> faults_, cleared_;
   int replans_ = 0;
 };
