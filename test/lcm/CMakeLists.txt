@@ -92,3 +92,17 @@ add_test(NAME lcm_fleet_run
           ${CMAKE_CURRENT_SOURCE_DIR}/fleet_run.sh $<TARGET_FILE:rail_planner_robot> $<TARGET_FILE:lcm_fleet_check>
           ${PROJECT_SOURCE_DIR}/config/workshop_demo.yaml ${CMAKE_CURRENT_SOURCE_DIR}/fleet_requests.yaml)
 set_tests_properties(lcm_fleet_run PROPERTIES LABELS "netns" TIMEOUT 150)
+
+# The real node, the bridge and robot agents as processes under a real master
+# on udpm://, one robot breaking down between two stations; a listener on LCM
+# judges the agents' reports (test/lcm/node_fleet_run.sh).
+if(TARGET rail_planner_lcm_bridge_node AND TARGET rail_planner_node)
+  add_executable(lcm_node_fleet_check lcm_node_fleet_check.cpp)
+  target_link_libraries(lcm_node_fleet_check PRIVATE rail_planner::lcm_bridge rail_planner::core GTest::gtest)
+  rail_planner_set_warnings(lcm_node_fleet_check)
+  add_test(NAME ros_node_fleet_run
+    COMMAND ${PROJECT_SOURCE_DIR}/test/netns_run.sh --timeout 280 --
+            ${CMAKE_CURRENT_SOURCE_DIR}/node_fleet_run.sh ${CATKIN_DEVEL_PREFIX}
+            $<TARGET_FILE:lcm_node_fleet_check> ${PROJECT_SOURCE_DIR}/config/workshop_demo.yaml)
+  set_tests_properties(ros_node_fleet_run PROPERTIES LABELS "netns;ros" TIMEOUT 300)
+endif()
