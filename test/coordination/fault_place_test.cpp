@@ -4,6 +4,7 @@
 // whatever its plan says; then it drives on into the station ahead.
 #include <gtest/gtest.h>
 
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -91,6 +92,8 @@ struct Case {
   bool rear_in_l1;  // its body reaches into L1's zone (L_n / 2 = 1 m, L_a / 2 = 0.5 m)
   bool front_in_l2;
 };
+
+void PrintTo(const Case& c, std::ostream* os) { *os << c.offset_m << " m past L1"; }
 
 class FaultPlaceTest : public ::testing::TestWithParam<Case> {};
 
