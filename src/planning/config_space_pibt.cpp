@@ -8,15 +8,17 @@ namespace rail_planner::planning::internal {
 
 using common::StationIndex;
 
-StepGraph::StepGraph(const track::TrackMap& map, const std::vector<std::uint8_t>& parked)
+StepGraph::StepGraph(const track::TrackMap& map, const std::vector<std::uint8_t>& parked,
+                     const std::vector<std::uint8_t>& closed)
     : blocked_(map.stationCount(), 0) {
+  const auto open = [&](common::SegmentIndex e) { return e >= closed.size() || !closed[e]; };
   for (std::size_t v = 0; v < parked.size() && v < blocked_.size(); ++v) blocked_[v] = parked[v];
   offsets_.reserve(map.stationCount() + 1);
   offsets_.push_back(0);
   for (StationIndex v = 0; v < map.stationCount(); ++v) {
     if (!blocked_[v]) {
       for (const track::Adjacent& adjacent : map.neighbours(v)) {
-        if (!blocked_[adjacent.station]) neighbours_.push_back(adjacent.station);
+        if (!blocked_[adjacent.station] && open(adjacent.segment)) neighbours_.push_back(adjacent.station);
       }
     }
     offsets_.push_back(static_cast<std::uint32_t>(neighbours_.size()));

@@ -300,6 +300,18 @@ ConfigSpaceSolver::ConfigSpaceSolver(const track::TrackMap& map,
   }
 }
 
+void ConfigSpaceSolver::closeSegments(const std::vector<common::SegmentIndex>& segments) {
+  std::vector<std::uint8_t> closed(map_->segmentCount(), 0);
+  for (const common::SegmentIndex e : segments) {
+    if (e >= map_->segmentCount()) {
+      throw std::out_of_range("[ConfigSpaceSolver] closed segment index " + std::to_string(e) +
+                              " outside the map");
+    }
+    closed[e] = 1;
+  }
+  closed_segments_ = std::move(closed);
+}
+
 ConfigSpaceResult ConfigSpaceSolver::solve(const std::vector<StationIndex>& starts,
                                            const std::vector<StationIndex>& goals,
                                            const ConfigSpaceOptions& options) const {
@@ -330,7 +342,7 @@ ConfigSpaceResult ConfigSpaceSolver::solve(const std::vector<StationIndex>& star
   if (std::isnan(options.time_limit_s) || options.time_limit_s < 0.0) {
     throw std::invalid_argument(where + "time limit must not be negative");
   }
-  const internal::StepGraph graph(*map_, parked_);
+  const internal::StepGraph graph(*map_, parked_, closed_segments_);
   Search search(graph, starts, goals, options);
   return search.run();
 }

@@ -178,6 +178,30 @@ TEST(ConfigSpaceSolverTest, ParkedRobotsHoldTheirStations) {
   for (const auto& q : ok.plan.configurations) EXPECT_NE(q[0], at(4, 0));
 }
 
+TEST(ConfigSpaceSolverTest, ClosedSegmentsAreNeverDriven) {
+  // A ring of 12: with segment 0-1 closed (a robot broken down on it) the
+  // robot from 0 to 1 goes the long way round, never over the closed one;
+  // with both ways round closed there is no plan; reopened, one step.
+  const track::TrackMap ring = test::ringWithSpurs(12, 100);
+  const auto closed = *ring.findSegment(0, 1);
+  ConfigSpaceSolver solver(ring);
+  solver.closeSegments({closed});
+  const ConfigSpaceResult result = solver.solve({0}, {1}, lacam());
+  ASSERT_EQ(result.status, ConfigSpaceStatus::Solved) << result.message;
+  EXPECT_TRUE(stepRuleViolations(ring, result.plan, {0}, {1}).empty());
+  const auto path = result.plan.path(0);
+  EXPECT_GE(path.size(), 12u);  // 11 moves round the ring at least
+  for (std::size_t t = 1; t < path.size(); ++t) {
+    if (path[t] != path[t - 1]) EXPECT_NE(*ring.findSegment(path[t - 1], path[t]), closed);
+  }
+  solver.closeSegments({closed, *ring.findSegment(6, 7)});
+  EXPECT_EQ(solver.solve({0}, {1}, lacam()).status, ConfigSpaceStatus::NoSolution);
+  solver.closeSegments({});
+  EXPECT_EQ(solver.solve({0}, {1}, lacam()).plan.steps(), 1u);
+  EXPECT_THROW(solver.closeSegments({static_cast<common::SegmentIndex>(ring.segmentCount())}),
+               std::out_of_range);
+}
+
 TEST(ConfigSpaceSolverTest, SameSeedSamePlan) {
   const auto grid = test::randomGrid(11, 16, 16, 0.25);
   const auto instance = test::randomInstance(grid.track, 50, 11);

@@ -153,9 +153,19 @@ class ConfigSpaceSolver {
 
   const track::TrackMap& map() const { return *map_; }
 
+  /**
+   * Closed track (e.g. a segment a faulted robot stands on): no robot drives
+   * over these segments in any step. Stations are closed by passing them as
+   * `parked` to the constructor. Replaces any set before.
+   * @param segments segment indices
+   * @throw std::out_of_range on a segment outside the map
+   */
+  void closeSegments(const std::vector<common::SegmentIndex>& segments);
+
  private:
   const track::TrackMap* map_;
   std::vector<std::uint8_t> parked_;  ///< per station: 1 when a parked robot holds it
+  std::vector<std::uint8_t> closed_segments_;  ///< per segment: 1 when closed (empty: none)
 };
 
 }  // namespace rail_planner::planning

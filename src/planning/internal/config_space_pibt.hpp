@@ -23,7 +23,9 @@ class StepGraph {
  public:
   /// @param map the track
   /// @param parked per station, 1 when a parked robot holds it (empty: none)
-  StepGraph(const track::TrackMap& map, const std::vector<std::uint8_t>& parked);
+  /// @param closed per segment, 1 when closed track (empty: none)
+  StepGraph(const track::TrackMap& map, const std::vector<std::uint8_t>& parked,
+            const std::vector<std::uint8_t>& closed = {});
 
   std::size_t size() const { return offsets_.size() - 1; }
   bool blocked(common::StationIndex v) const { return blocked_[v] != 0; }
