@@ -139,6 +139,16 @@ void printConflicts(std::ostream& out, const track::TrackMap& map,
   }
 }
 
+/// The config-space fallback's figures of one call, when it ran.
+void printFallback(std::ostream& out, const coordination::FallbackFigures& f) {
+  if (f.runs == 0) return;
+  out << "  config-space fallback: " << f.planned << " of " << f.held_before << " held robots planned ("
+      << f.robots_moved << " robots moved, " << f.searches << " searches); knots found " << f.knots_found
+      << ", untied " << f.knots_untied;
+  if (f.solved == 0 && !f.last_status.empty()) out << " (" << f.last_status << ")";
+  out << '\n';
+}
+
 void printDecision(std::ostream& out, const session::FleetSession& session, const session::ScenarioRun& run,
                    const Decision& d) {
   const Coordinator& c = session.coordinator();
@@ -249,6 +259,7 @@ void runPlan(const PlanArgs& args) {
   out << "\nafter coordination (priorities: the higher robot keeps its route; the lower one waits or replans):\n";
   printPlanTable(out, session, run, run.coordinated, coordinated_label);
   out << "  conflicts: " << report.conflicts_after.size() << '\n';
+  printFallback(out, report.fallback);
 
   if (!report.decisions.empty()) {
     out << "\nstrategy comparison (the paper's Table 7), one per decision:\n";
@@ -285,6 +296,7 @@ void runPlan(const PlanArgs& args) {
     for (const auto& change : result.changes) {
       if (change.decision) printDecision(out, session, run, *change.decision);
     }
+    printFallback(out, result.fallback);
     out << "  unchanged: " << at_event.size() - result.changes.size()
         << " robots keep their itineraries\n";
   }

@@ -453,6 +453,8 @@ std::vector<RobotId> Coordinator::robots() const {
 const reservation::ReservationTable& Coordinator::table() const { return state_->table; }
 common::Time Coordinator::now() const { return state_->now; }
 common::Time Coordinator::horizonEnd() const { return state_->horizon.end(); }
+
+const FallbackFigures& Coordinator::fallbackTotals() const { return state_->fallback_totals; }
 const track::TrackMap& Coordinator::map() const { return *state_->map; }
 const track::Kinematics& Coordinator::kinematics() const { return state_->kinematics; }
 

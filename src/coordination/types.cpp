@@ -12,8 +12,22 @@ const char* toString(Strategy strategy) {
     case Strategy::Replanning: return "replanning";
     case Strategy::Forced: return "forced";
     case Strategy::Hold: return "hold";
+    case Strategy::Joint: return "joint";
   }
   return "initial";
+}
+
+FallbackFigures& FallbackFigures::operator+=(const FallbackFigures& other) {
+  runs += other.runs;
+  searches += other.searches;
+  solved += other.solved;
+  held_before += other.held_before;
+  planned += other.planned;
+  robots_moved += other.robots_moved;
+  knots_found += other.knots_found;
+  knots_untied += other.knots_untied;
+  if (!other.last_status.empty()) last_status = other.last_status;
+  return *this;
 }
 
 const char* toString(RobotStatus status) {

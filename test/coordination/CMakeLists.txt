@@ -14,7 +14,8 @@ rail_planner_add_test(coordination_test SOURCES
   fleet_state_test.cpp
   cascade_test.cpp
   rejected_input_test.cpp
-  one_way_events_test.cpp)
+  one_way_events_test.cpp
+  joint_fallback_test.cpp)
 
 # The main job end to end: `rail_planner plan` on each shipped scenario.
 if(TARGET rail_planner_cli)

@@ -110,6 +110,13 @@ TEST(EventMessagesTest, ReasonsCarryTheEventAndTheCascade) {
   EXPECT_EQ(text.standsInTheWay(5, 1, true),
             "robot 5 has no feasible plan and stands at station 102 on its route");
   EXPECT_EQ(text.standsInTheWay(5, 1, false), "robot 5 has no feasible plan and stands at station 102");
+  EXPECT_EQ(text.makesWayFor(5, 1), "steps aside from station 102 for robot 5, stopped on the segment before it");
+  EXPECT_EQ(EventMessages::plannedJointly(true, 2, true),
+            "no plan fitted around the others (a knot: robots each waiting on the next); planned jointly with 2 "
+            "other robots by the config-space solver");
+  EXPECT_EQ(EventMessages::plannedJointly(false, 1, false),
+            "it stood in the way of a robot with no plan; planned jointly with 1 other robot by the "
+            "config-space solver");
   EXPECT_EQ(text.held("why", "dw", "rp", false, 1),
             "why; no feasible plan (delay waiting: dw; replanning: rp), it stands at station 102");
   EXPECT_EQ(text.held("why", "dw", "rp", true, 2),

@@ -165,9 +165,13 @@ TEST(CoordinatorEventsTest, TheLowerRobotDodgesIntoASpurToLetTheHigherPass) {
 // Without the spur at 3, robot 2 can neither wait at its start (robot 1 would
 // drive through it) nor get out of the way in time: no feasible plan. The
 // fallback lets it stand and makes robot 1 plan around it; nothing conflicts.
+// (Prioritized coordination alone: the config-space fallback off. With it,
+// robot 2 steps into the spur at 1 and both get home, see below.)
 TEST(CoordinatorEventsTest, NoFeasiblePlanFallsBackToStandingInsteadOfAConflict) {
   const auto map = lineWithSpurs(false);
-  Coordinator c(map, demoKinematics());
+  CoordinatorOptions prioritized_only;
+  prioritized_only.joint_fallback = false;
+  Coordinator c(map, demoKinematics(), prioritized_only);
   const auto report = c.coordinate({test::request(1, 1, 0, 4, "r1"), test::request(2, 2, 2, 3, "r2")});
   EXPECT_FALSE(report.conflicts_before.empty());
   EXPECT_TRUE(report.conflicts_after.empty());
@@ -182,6 +186,19 @@ TEST(CoordinatorEventsTest, NoFeasiblePlanFallsBackToStandingInsteadOfAConflict)
   EXPECT_EQ(c.status(1), RobotStatus::Held);
   EXPECT_EQ(c.itinerary(1).goal(), 0u);
   EXPECT_LE(report.decisions.size(), 2u * 3u);
+
+  // The config-space fallback (the default) plans the two jointly: robot 2
+  // waits in the spur at 1 while robot 1 passes.
+  Coordinator joint(map, demoKinematics());
+  const auto planned = joint.coordinate({test::request(1, 1, 0, 4, "r1"), test::request(2, 2, 2, 3, "r2")});
+  EXPECT_TRUE(planned.conflicts_after.empty());
+  expectValid(joint, "joint fallback");
+  EXPECT_EQ(joint.status(1), RobotStatus::Planned);
+  EXPECT_EQ(joint.itinerary(1).goal(), 4u);
+  EXPECT_EQ(joint.status(2), RobotStatus::Planned);
+  EXPECT_EQ(joint.itinerary(2).goal(), 3u);
+  EXPECT_EQ(planned.fallback.solved, 1u);
+  EXPECT_GE(planned.fallback.planned, 1u);
 }
 
 TEST(CoordinatorEventsTest, CopiesAreIndependentSnapshots) {

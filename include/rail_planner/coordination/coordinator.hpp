@@ -109,6 +109,20 @@ namespace rail_planner::coordination {
  * single lane neither can give way. Such a stand is reported in
  * conflicts_after, never hidden (on fab_small: 1 of 819 rolls and events).
  *
+ * The config-space fallback (issue 15; CoordinatorOptions::joint_fallback,
+ * on by default): after every call, the robots still held are planned
+ * jointly by the config-space solver (LaCAM, then timed by the step plan's
+ * pass order), together with the robots standing on their way (parked at
+ * their goals, or held). What stands for good outside that set (faulted and
+ * stranded robots, closed track, robots standing elsewhere) is a fixed
+ * obstacle; every other robot keeps its reservations: the joint plan is
+ * checked against the table, and whoever it meets joins the set, which is
+ * solved again (at most joint_max_searches times; then everyone keeps what
+ * they had). So a joint plan is taken only when it is conflict-free against
+ * everyone, and the robots outside the set stay bit for bit. A standing
+ * knot (held robots each waiting on the next, round a cycle) is untied this
+ * way; EventResult::fallback and CoordinationReport::fallback count them.
+ *
  * Copying a Coordinator snapshots its state (the planner is shared).
  */
 class Coordinator {
@@ -245,6 +259,9 @@ class Coordinator {
   /// Up to when the plans are conflict-free: +inf without a horizon, else the
   /// last advanceHorizon() time (coordinate(): the earliest release) + horizon_s.
   common::Time horizonEnd() const;
+  /// The config-space fallback's figures (joint searches, robots planned,
+  /// knots found and untied), summed over every call since construction.
+  const FallbackFigures& fallbackTotals() const;
 
   const track::TrackMap& map() const;
   const track::Kinematics& kinematics() const;

@@ -49,6 +49,16 @@ struct CoordinatorOptions {
   /// are estimates. +inf (the default): whole plans are conflict-free after
   /// every call, and advanceHorizon() does nothing.
   double horizon_s = common::kInfiniteTime;
+  /// The config-space fallback (issue 15): after a call, robots still held
+  /// (no plan fits around the others) are planned jointly by the
+  /// config-space solver (LaCAM), together with the robots standing in their
+  /// way; every other robot keeps its plan bit for bit (see Coordinator).
+  bool joint_fallback = true;
+  /// Wall-clock limit of each config-space search of the fallback.
+  double joint_time_limit_s = 2.0;
+  /// The joint set grows by the robots whose plans the joint plan meets, up
+  /// to this many searches per call; then the robots stay held.
+  std::size_t joint_max_searches = 8;
 };
 
 }  // namespace rail_planner::coordination

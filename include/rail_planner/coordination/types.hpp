@@ -28,10 +28,11 @@ enum class Strategy {
   DelayWaiting,  ///< the same route with waits at stations (ERRATA 12a)
   Replanning,    ///< a new time-windowed route from where it is (ERRATA 12b)
   Forced,        ///< set by an event and kept: a delay taken as reported, a faulted robot
-  Hold           ///< fallback: no feasible plan, it stands where it is
+  Hold,          ///< fallback: no feasible plan, it stands where it is
+  Joint          ///< planned jointly with others by the config-space solver (the fallback of a hold)
 };
 
-/// "initial", "delay_waiting", "replanning", "forced", "hold".
+/// "initial", "delay_waiting", "replanning", "forced", "hold", "joint".
 const char* toString(Strategy strategy);
 
 /// What a robot is doing in the plan.
@@ -87,6 +88,27 @@ struct StrategyComparison {
 /// @return the percentages of a decision with both strategies feasible (0 otherwise)
 StrategyComparison compareStrategies(const Decision& decision);
 
+/**
+ * What the config-space fallback did (issue 15 item 3, issue 14 item 3): when
+ * prioritized coordination leaves robots held, the config-space solver plans
+ * them jointly with the robots standing in their way. A standing *knot* is a
+ * cycle of held robots each waiting on the next (the next stands on its way
+ * to its goal); it is untied when every robot of it has a plan afterwards.
+ */
+struct FallbackFigures {
+  std::size_t runs = 0;              ///< calls of the fallback that found robots to plan
+  std::size_t searches = 0;          ///< config-space searches run (the joint set may grow, see Coordinator)
+  std::size_t solved = 0;            ///< calls whose joint plan was taken
+  std::size_t held_before = 0;       ///< held robots the calls were made for
+  std::size_t planned = 0;           ///< of those, planned to their goals by the fallback
+  std::size_t robots_moved = 0;      ///< robots whose plan the joint plans changed (held or in the way)
+  std::size_t knots_found = 0;       ///< standing knots seen
+  std::size_t knots_untied = 0;      ///< of those, every robot planned
+  std::string last_status;           ///< the last search's status, or why the fallback gave up ("" if none)
+
+  FallbackFigures& operator+=(const FallbackFigures& other);
+};
+
 /// The outcome of Coordinator::coordinate(): the paper's "before" and "after".
 struct CoordinationReport {
   std::vector<timing::Itinerary> before;   ///< each robot on its classic route, no regard to others
@@ -96,6 +118,7 @@ struct CoordinationReport {
   std::vector<Decision> decisions;         ///< in the order they were taken
   std::map<common::RobotId, Strategy> strategy;  ///< how each robot's plan came about
   std::size_t replans = 0;                 ///< robots re-coordinated (a robot may count twice, see Coordinator)
+  FallbackFigures fallback;                ///< the config-space fallback for the robots left held
 };
 
 /// What one event did to one robot.
@@ -120,6 +143,7 @@ struct EventResult {
   std::vector<Conflict> conflicts_before;  ///< the event's conflicts before re-coordination
   std::vector<Conflict> conflicts_after;   ///< what is left (empty unless physically unavoidable)
   std::vector<RobotChange> changes;
+  FallbackFigures fallback;              ///< the config-space fallback for the robots left held
   /// The robots whose plan was re-coordinated (subset of changes).
   std::vector<common::RobotId> replanned() const;
 };

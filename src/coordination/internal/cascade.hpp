@@ -113,6 +113,21 @@ class Cascade {
   /// Retries every held robot once, against the whole fleet; then the robots
   /// stopped on a segment before a station held for good, once it is free.
   void retryHeld(EventContext& cx);
+  /// The robots stopped on a segment before a station held for good carry
+  /// on once it is free. @return how many did
+  std::size_t resumeStuck(EventContext& cx);
+  /// A robot stopped on a segment before a station where another robot
+  /// stands for good (parked at its goal): that one steps aside to the
+  /// nearest station where it can stand (Held, planned back by the
+  /// config-space fallback). @return how many stepped aside
+  std::size_t clearWayForStuck(EventContext& cx);
+
+  /// The config-space fallback (issue 15; knots, issue 14): the robots still
+  /// held are planned jointly with the robots standing in their way by the
+  /// config-space solver, the set grown by whoever the joint plan meets; the
+  /// rest keep their plans bit for bit. Called at the end of retryHeld() and
+  /// of coordinateFleet(); its figures go to cx.result.fallback.
+  void jointFallback(EventContext& cx);
 
   /// Moves the window on and resolves what comes into it (advanceHorizon()).
   void rollWindow(EventContext& cx);

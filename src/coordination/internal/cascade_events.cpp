@@ -72,6 +72,12 @@ void Cascade::coordinateFleet(CoordinationReport& report) {
     }
     f_.reserve(r.itinerary);
   }
+  // Still held: the config-space solver, jointly with those in their way.
+  jointFallback(cx);
+  for (const auto& [id, strategy] : cx.strategies) {
+    if (strategy == Strategy::Joint) report.strategy[id] = strategy;
+  }
+  report.fallback = cx.result.fallback;
   report.replans = report.decisions.size();
   report.after = f_.itineraries();
   report.conflicts_after = f_.detectAll(report.after);
@@ -125,14 +131,64 @@ void Cascade::fault(RobotRecord& x, EventContext& cx) {
 }
 
 void Cascade::retryHeld(EventContext& cx) {
-  const Time t = cx.time();
   std::vector<RobotId> held;
   for (const auto& [id, r] : f_.robots) {
     if (r.status == RobotStatus::Held) held.push_back(id);
   }
   std::sort(held.begin(), held.end(), [&](RobotId a, RobotId b) { return f_.rank(a) < f_.rank(b); });
   for (const RobotId id : held) retry(f_.robots.at(id), cx);
-  // Then the robots stopped on a segment before a station that was held for
+  resumeStuck(cx);
+  // Still held: the config-space solver, jointly with those in their way;
+  // what it moves may free the way of a robot stuck on a segment.
+  for (int round = 0; round < 3; ++round) {
+    const std::size_t moved = cx.result.fallback.robots_moved;
+    const std::size_t cleared = clearWayForStuck(cx);
+    if (cleared > 0) resumeStuck(cx);
+    jointFallback(cx);
+    if (cleared == 0 && (cx.result.fallback.robots_moved == moved || resumeStuck(cx) == 0)) break;
+  }
+}
+
+std::size_t Cascade::clearWayForStuck(EventContext& cx) {
+  if (!f_.options.joint_fallback) return 0;
+  const Time t = cx.time();
+  std::size_t cleared = 0;
+  for (const auto& [id, s] : f_.robots) {
+    if (s.status != RobotStatus::Stranded || s.stranded_by != -1 || !s.stopped_on_segment) continue;
+    // Who stands for good on the station it waits for, and could move.
+    for (auto& [other, b] : f_.robots) {
+      if (other == id || b.fixed() || b.itinerary.empty()) continue;
+      const auto& last = b.itinerary.visits.back();
+      if (last.station != s.stop_next || last.t_out != kInfiniteTime) continue;
+      const Position p = f_.position(b, t);
+      if (!p.at_goal) continue;
+      f_.table.release(other);
+      const auto away = evade(b, p.anchor, false);
+      if (!away) {
+        for (const auto& piece : b.pieces) f_.reserve(piece);
+        f_.reserve(b.itinerary);
+        continue;
+      }
+      const Time arrival_before = b.itinerary.arrival;
+      if (b.intended_route.empty()) b.intended_route = b.itinerary.route();
+      b.itinerary = *away;
+      b.status = RobotStatus::Held;
+      b.strategy = Strategy::Hold;
+      for (const auto& piece : b.pieces) f_.reserve(piece);
+      f_.reserve(b.itinerary);
+      RobotChange change = stopChange(other, RobotChange::What::Held,
+                                      f_.text.makesWayFor(id, s.stop_next), arrival_before);
+      change.strategy = Strategy::Hold;
+      cx.record(change);
+      ++cleared;
+    }
+  }
+  return cleared;
+}
+
+std::size_t Cascade::resumeStuck(EventContext& cx) {
+  const Time t = cx.time();
+  // The robots stopped on a segment before a station that was held for
   // good: once it is free (its holder moved on), they carry on.
   std::vector<RobotId> stuck;
   for (const auto& [id, r] : f_.robots) {
@@ -146,6 +202,7 @@ void Cascade::retryHeld(EventContext& cx) {
     f_.table.removeClosures(id);
     resume(r, cx, f_.text.aheadFreeAgain(r.stop_next), true);
   }
+  return stuck.size();
 }
 
 /// A held robot once more, planned after everyone; still infeasible, it stays held.

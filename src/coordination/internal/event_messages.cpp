@@ -136,6 +136,18 @@ std::string EventMessages::drivesThroughStopped(RobotId robot, const timing::Con
   return "it would drive through " + robotName(robot) + ", stopped at " + place(c);
 }
 
+std::string EventMessages::makesWayFor(RobotId robot, StationIndex at) const {
+  return "steps aside from station " + station(at) + " for " + robotName(robot) +
+         ", stopped on the segment before it";
+}
+
+std::string EventMessages::plannedJointly(bool was_held, std::size_t others, bool in_knot) {
+  std::string why = was_held ? "no plan fitted around the others" : "it stood in the way of a robot with no plan";
+  if (in_knot) why += " (a knot: robots each waiting on the next)";
+  return why + "; planned jointly with " + std::to_string(others) + " other robot" + (others == 1 ? "" : "s") +
+         " by the config-space solver";
+}
+
 std::string EventMessages::standsInTheWay(RobotId robot, StationIndex at, bool on_route) const {
   return robotName(robot) + " has no feasible plan and stands at station " + station(at) +
          (on_route ? " on its route" : "");

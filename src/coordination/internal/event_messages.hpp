@@ -91,6 +91,10 @@ class EventMessages {
   std::string carriesOn(const std::string& reason, bool own, common::StationIndex from) const;
   static std::string retriedHeld() { return "retried: it had no feasible plan"; }
   static std::string retriedAfterBlocked() { return "retried after the robots it blocked"; }
+  /// The config-space fallback gave it its plan, jointly with `others` robots.
+  /// It steps aside from station `at` for a robot stopped on the segment before it.
+  std::string makesWayFor(common::RobotId robot, common::StationIndex at) const;
+  static std::string plannedJointly(bool was_held, std::size_t others, bool in_knot);
 
   // ------------------------------------------ why a strategy is infeasible ----
 

@@ -99,6 +99,7 @@ struct FleetState {
   std::shared_ptr<routing::NodeOccupancy> occupancy;
   std::map<common::RobotId, RobotRecord> robots;
   common::Time now = -common::kInfiniteTime;  ///< the last event's time
+  FallbackFigures fallback_totals;            ///< the config-space fallback, summed over the calls
 
   // ----------------------------------------------------------- records ----
 
