@@ -153,6 +153,30 @@ TEST(PlanJsonTest, WritesTheSchemaKeysWithUserStationIds) {
   EXPECT_TRUE(json["closures"][1]["cause"].is_null());
 }
 
+TEST(PlanJsonTest, EachVisitNamesTheVisitBeforeItAtItsStation) {
+  // The pass order (issue 15): robot 5 stands at 11 first, robot 4 starts
+  // there after it; robot 5 comes into 12 after robot 4 passed it.
+  const auto map = lineMap();
+  PlanDocument plan = samplePlan();
+  PlannedRobot c;
+  c.status = PlanRobotStatus::Success;
+  c.itinerary.robot = 5;
+  c.itinerary.priority = 3;
+  c.itinerary.visits = {{0, 0.0, 0.2}, {1, 12.0, kInfiniteTime}};
+  plan.robots.push_back(c);
+  const auto json = nlohmann::json::parse(write(plan, map));
+  const auto& four = json["robots"][0]["visits"];
+  const auto& five = json["robots"][2]["visits"];
+  // At 11 robot 5 stood first (t_in 0.0), robot 4 came in after it.
+  EXPECT_FALSE(five[0].contains("after"));
+  EXPECT_EQ(four[0]["after"], (nlohmann::json{{"robot", 5}, {"visit", 0}}));
+  EXPECT_FALSE(four[1].contains("after"));
+  EXPECT_EQ(five[1]["after"], (nlohmann::json{{"robot", 4}, {"visit", 1}}));
+  EXPECT_FALSE(four[2].contains("after"));
+  // Read back and written again: the same text (the order comes from the times).
+  EXPECT_EQ(write(parsePlanJson(write(plan, map), "plan.json", map), map), write(plan, map));
+}
+
 TEST(PlanJsonTest, WriterRejectsNonFiniteTimes) {
   const auto map = lineMap();
   PlanDocument plan = samplePlan();
