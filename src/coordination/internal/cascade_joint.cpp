@@ -32,6 +32,9 @@ using common::Time;
 
 namespace {
 
+/// Searches after which the joint set takes in the whole fleet.
+constexpr std::size_t kWholeFleetAfter = 3;
+
 /// The stations of a shortest path (by hops) from `from` to `to` over the
 /// stations not blocked and the segments not closed; empty when none.
 std::vector<StationIndex> hopPath(const track::TrackMap& map, StationIndex from, StationIndex to,
@@ -393,6 +396,12 @@ void Cascade::jointFallback(EventContext& cx) {
         break;
       }
       joint.insert(met.begin(), met.end());
+      // Still growing after a few rounds (a crowded fleet): take in every
+      // robot that can still change, so the next search leaves nobody
+      // outside to meet (the whole fleet from where it is).
+      if (search + 2 >= kWholeFleetAfter) {
+        for (const auto& [id, p] : where) joint.insert(id);
+      }
       continue;
     }
     taken = std::move(plans);
