@@ -17,17 +17,26 @@
 //   soc / Σ shortest.
 // * BM_MapfDev: MAPF mode on the dev maps (first k agents of
 //   <map>-random-1.scen) beside the prioritized planner.
+// * BM_CoordinatorFault: the coordinator's config-space fallback after a
+//   fault. The fleet of BM_Fleet (lacam, timed) is adopted by a Coordinator
+//   (whole plans or a 60 s rolling horizon); at 10 s the robot nearest the
+//   middle of its route breaks down; timed: robotFault() alone, with the
+//   fallback (1) or without it (0, the robots left held stay held).
+//   Counters: held after the event, robots the joint plan moved, searches,
+//   and the validator's violations on the window (whole plans: everything).
 // Time limit 30 s per solve. Figures and commands: docs/config_space_solver.md.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <numeric>
 #include <optional>
 #include <random>
 #include <string>
 
+#include "rail_planner/coordination/coordinator.hpp"
 #include "rail_planner/planning/config_space_fleet.hpp"
 #include "rail_planner/planning/fleet_planner.hpp"
 #include "rail_planner/planning/mapf_mode.hpp"
@@ -184,6 +193,98 @@ void BM_MapfDev(benchmark::State& state) {
   state.counters["violations"] = static_cast<double>(report.violations.size());
 }
 
+void BM_CoordinatorFault(benchmark::State& state) {
+  const track::MovingAiMap* grid = fab20k();
+  if (grid == nullptr) {
+    state.SkipWithError("../shared/data/fab/fab20k.map is absent");
+    return;
+  }
+  const bool fallback = state.range(0) != 0;
+  const auto robots = static_cast<std::size_t>(state.range(1));
+  const double horizon = state.range(2) > 0 ? static_cast<double>(state.range(2)) : common::kInfiniteTime;
+  const Instance instance = randomInstance(grid->track, robots);
+  std::vector<planning::Request> requests(robots);
+  for (std::size_t i = 0; i < robots; ++i) {
+    requests[i].robot = static_cast<common::RobotId>(i + 1);
+    requests[i].priority = 1 + static_cast<int>(i % 5);
+    requests[i].start = instance.starts[i];
+    requests[i].goal = instance.goals[i];
+  }
+  const track::Kinematics kinematics;
+  planning::ConfigSpaceOptions search;
+  search.time_limit_s = kTimeLimit;
+  const planning::FleetPlan plan = planning::planFleetInConfigSpace(grid->track, kinematics, requests, search);
+  if (!plan.complete()) {
+    state.SkipWithError("the config-space solver left robots unplanned");
+    return;
+  }
+  coordination::CoordinatorOptions options;
+  options.horizon_s = horizon;
+  options.joint_fallback = fallback;
+  options.joint_time_limit_s = kTimeLimit;
+  coordination::Coordinator seeded(grid->track, kinematics, options);
+  std::vector<coordination::AdoptedRobot> adopted;
+  for (std::size_t i = 0; i < robots; ++i) {
+    coordination::AdoptedRobot a;
+    a.request = requests[i];
+    a.itinerary = plan.robots[i].itinerary;
+    adopted.push_back(a);
+  }
+  seeded.adopt(adopted, 0.0);
+  // The robot underway at 10 s whose arrival is latest (most robots behind it).
+  const double when = 10.0;
+  common::RobotId robot = 1;
+  double latest = -1.0;
+  for (const auto& a : adopted) {
+    if (a.itinerary.departure < when && a.itinerary.arrival > when && a.itinerary.arrival > latest) {
+      latest = a.itinerary.arrival;
+      robot = a.request.robot;
+    }
+  }
+  std::optional<coordination::Coordinator> copy;
+  coordination::EventResult result;
+  for (auto _ : state) {
+    state.PauseTiming();
+    copy.emplace(seeded);
+    state.ResumeTiming();
+    result = copy->robotFault(robot, when);
+    benchmark::DoNotOptimize(result.changes.size());
+  }
+  std::size_t held = 0;
+  for (const common::RobotId id : copy->robots()) held += copy->status(id) == coordination::RobotStatus::Held ? 1 : 0;
+  std::vector<timing::Itinerary> checked = copy->itineraries();
+  if (std::isfinite(horizon)) {
+    for (auto& it : checked) {
+      std::size_t keep = 0;
+      while (keep < it.visits.size() && it.visits[keep].t_in <= copy->horizonEnd()) ++keep;
+      it.visits.resize(keep);
+      if (!it.visits.empty() && it.visits.back().t_out == common::kInfiniteTime &&
+          copy->status(it.robot) == coordination::RobotStatus::Held) {
+        it.visits.back().t_out = std::max(copy->horizonEnd(), it.visits.back().t_in + 3.0);
+      }
+    }
+  }
+  const auto report = validation::validate(grid->track, kinematics, checked, copy->closures());
+  state.counters["changed"] = static_cast<double>(result.changes.size());
+  state.counters["held"] = static_cast<double>(held);
+  state.counters["joint_moved"] = static_cast<double>(result.fallback.robots_moved);
+  state.counters["joint_planned"] = static_cast<double>(result.fallback.planned);
+  state.counters["searches"] = static_cast<double>(result.fallback.searches);
+  state.counters["knots"] = static_cast<double>(result.fallback.knots_found);
+  state.counters["knots_untied"] = static_cast<double>(result.fallback.knots_untied);
+  state.counters["conflicts_after"] = static_cast<double>(result.conflicts_after.size());
+  state.counters["violations"] = static_cast<double>(report.violations.size());
+}
+
+void coordinatorArgs(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"fallback", "robots", "horizon_s"});
+  for (const int horizon : {0, 60}) {
+    for (const int robots : {100, 300, 1000}) {
+      for (const int fallback : {0, 1}) b->Args({fallback, robots, horizon});
+    }
+  }
+}
+
 void devArgs(benchmark::internal::Benchmark* b) {
   b->ArgNames({"map", "solver", "agents"});
   for (const auto& [map, agents] : {std::pair{0, 200}, {0, 400}, {1, 100}, {1, 300}, {2, 200}}) {
@@ -213,5 +314,7 @@ BENCHMARK(BM_Fleet)->Apply(fleetArgs)->Unit(benchmark::kMillisecond)->Iterations
 BENCHMARK(BM_Mapf)->Apply(mapfArgs)->Unit(benchmark::kMillisecond)->Iterations(1);
 // map: 0 warehouse-10-20-10-2-1, 1 den520d, 2 random-32-32-10; solver as BM_Mapf.
 BENCHMARK(BM_MapfDev)->Apply(devArgs)->Unit(benchmark::kMillisecond)->Iterations(1);
+// fallback: 0 off, 1 on; horizon_s 0: whole plans.
+BENCHMARK(BM_CoordinatorFault)->Apply(coordinatorArgs)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 BENCHMARK_MAIN();
