@@ -274,6 +274,7 @@ void BM_CoordinatorFault(benchmark::State& state) {
   state.counters["knots_untied"] = static_cast<double>(result.fallback.knots_untied);
   state.counters["conflicts_after"] = static_cast<double>(result.conflicts_after.size());
   state.counters["violations"] = static_cast<double>(report.violations.size());
+  state.SetLabel(result.fallback.last_status);
 }
 
 void coordinatorArgs(benchmark::internal::Benchmark* b) {

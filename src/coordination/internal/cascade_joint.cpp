@@ -327,9 +327,20 @@ void Cascade::jointFallback(EventContext& cx) {
       q.release_time = std::max({epoch, a.earliest_departure, a.t_in + longest - f_.model.startExit()});
       requests.push_back(q);
     }
+    // The timing takes every member as starting from standing; one driving
+    // through its anchor (a prefix) passes it straight or turning, its body
+    // reaching onto the next segment earlier: it leaves that much later.
+    const common::Duration drive_through =
+        std::max({0.0, f_.model.bodyLag(timing::PassKind::Straight) - f_.model.bodyLag(timing::PassKind::Start),
+                  f_.model.bodyLag(timing::PassKind::Turn) - f_.model.bodyLag(timing::PassKind::Start)});
+    std::vector<planning::VisitDelay> anchorDelays;
+    for (std::size_t i = 0; i < members.size(); ++i) {
+      if (where.at(members[i]).anchor.prefix.empty() || drive_through <= 0.0) continue;
+      anchorDelays.push_back({i, 0, drive_through + reservation::ReservationTable::kClearance});
+    }
     std::vector<timing::Itinerary> timed;
     try {
-      timed = planning::timeStepPlan(map, f_.model, found.plan, requests, epoch);
+      timed = planning::timeStepPlan(map, f_.model, found.plan, requests, epoch, anchorDelays);
     } catch (const std::invalid_argument& e) {
       fig.last_status = e.what();
       break;
@@ -382,13 +393,13 @@ void Cascade::jointFallback(EventContext& cx) {
     }
     std::vector<timing::Itinerary> all;
     for (const auto& [id, plan] : plans) all.push_back(plan);
-    if (!unavoidable && met.empty() && !f_.detector.detect([&] {
-          auto cut = all;
-          f_.horizon.cutAll(cut, [](RobotId) { return false; });
-          return cut;
-        }()).empty()) {
-      unavoidable = true;
-      fig.last_status = "the joint plan's timing meets itself";
+    if (!unavoidable && met.empty()) {
+      f_.horizon.cutAll(all, [](RobotId) { return false; });
+      const auto among = f_.detector.detect(all);
+      if (!among.empty()) {
+        unavoidable = true;
+        fig.last_status = "the joint plan's timing meets itself: " + among.front().describe(map);
+      }
     }
     if (unavoidable || !met.empty()) {
       restore();
