@@ -50,6 +50,22 @@ double MotionModel::Trajectory::at(Time t) const {
   return lower->second + (t - lower->first) / span * (upper->second - lower->second);
 }
 
+Time MotionModel::Trajectory::lastAtOrBefore(double s_m) const {
+  for (std::size_t k = 0; k + 1 < knots.size(); ++k) {
+    const auto& [t0, a0] = knots[k];
+    const auto& [t1, a1] = knots[k + 1];
+    if (a1 <= s_m + kSamePoint_m) continue;
+    if (a0 >= s_m) return t0;
+    return t0 + (s_m - a0) / (a1 - a0) * (t1 - t0);
+  }
+  return common::kInfiniteTime;
+}
+
+common::Duration MotionModel::lag() const {
+  if (!route_ || route_->knots.empty()) return 0.0;
+  return std::max(0.0, time_ - route_->lastAtOrBefore(s_));
+}
+
 double MotionModel::Trajectory::speedAt(double s_m) const {
   for (std::size_t k = 0; k + 1 < knots.size(); ++k) {
     const double ds = knots[k + 1].second - knots[k].second;

@@ -92,6 +92,24 @@ TEST_F(MotionModelTest, ItStopsWhereThePlanWaits) {
   EXPECT_TRUE(robot.state().arrived);
 }
 
+TEST_F(MotionModelTest, ItsLagIsExactlyHowLongAgoThePlanHadItWhereItIs) {
+  MotionModel robot(map, k, 0, 0.0);
+  EXPECT_EQ(robot.lag(), 0.0);  // no reservation
+  ASSERT_FALSE(robot.setReservation(plan, 0.0));
+  robot.advanceTo(2.0);
+  EXPECT_EQ(robot.lag(), 0.0);  // on time
+  robot.delay(2.0, 4.0);
+  robot.advanceTo(5.0);
+  // Stopped at 2 m since 2 s: the plan had it at 2 m at 2 s, so 3 s behind
+  // (the monitor's delay_s allows half a zone: 2 s).
+  EXPECT_DOUBLE_EQ(robot.lag(), 3.0);
+  EXPECT_DOUBLE_EQ(robot.state().delay_s, 2.0);
+  robot.advanceTo(8.0);
+  EXPECT_DOUBLE_EQ(robot.lag(), 4.0);  // driving on 4 s behind
+  robot.advanceTo(30.0);
+  EXPECT_EQ(robot.lag(), 0.0);  // parked at the goal
+}
+
 TEST_F(MotionModelTest, ADelayStopsItAndMakesItLate) {
   MotionModel robot(map, k, 0, 0.0);
   ASSERT_FALSE(robot.setReservation(plan, 0.0));

@@ -167,6 +167,16 @@ class MotionModel {
   /// @return where it is now and how it does against its reservation
   MotionState state() const;
 
+  /**
+   * How far behind its reservation's own motion it is, exactly: now minus
+   * the last instant the reservation has its centre no further than it is
+   * (0 without a reservation, when on time or at the end). Unlike
+   * MotionState::delay_s (the execution monitor's verdict, which allows
+   * half a station zone in space) this allows nothing.
+   * @return the lag, s, >= 0
+   */
+  common::Duration lag() const;
+
   bool faulted() const { return faulted_; }
   bool hasReservation() const { return itinerary_.has_value(); }
   /// @return the reservation it drives (nullopt before the first)
@@ -203,6 +213,8 @@ class MotionModel {
     double length_m = 0.0;
     /// Arc length the plan has at t.
     double at(common::Time t) const;
+    /// The last time the plan has the centre at or before s (+inf: up to the end).
+    common::Time lastAtOrBefore(double s_m) const;
     /// The planned speed where the centre is at s (skipping waits), 0 at the end.
     double speedAt(double s_m) const;
   };
