@@ -1,3 +1,6 @@
 rail_planner_add_test(sim_test SOURCES
   motion_model_test.cpp
+  safety_checker_test.cpp
+  sim_parts_test.cpp
+  simulator_test.cpp
   uwb_tag_test.cpp)

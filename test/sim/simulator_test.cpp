@@ -1,0 +1,146 @@
+// sim::Simulator end to end on the demo workshop (config/workshop_demo.yaml)
+// and its tasks file (config/tasks/demo_tasks.yaml: 14 notifications, 15
+// deliveries in the first 300 s, 6 robots). Every plan the session produces
+// goes through the validator (SimulatorOptions::validate_plans), and the
+// safety checker watches the true positions throughout.
+#include "rail_planner/sim/simulator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "rail_planner/tasks/task_loader.hpp"
+#include "rail_planner/track/workshop_loader.hpp"
+
+namespace rail_planner::sim {
+namespace {
+
+SimScenario demoDay() {
+  SimScenario s;
+  s.workshop = track::loadWorkshopConfig(std::string(TEST_DATA_DIR) + "/workshop_demo.yaml");
+  const tasks::TaskConfig tasks = tasks::loadTaskConfig(std::string(TEST_DATA_DIR) + "/tasks/demo_tasks.yaml", s.workshop);
+  s.delivery = tasks.setup;
+  s.notifications = tasks.notifications;
+  return s;
+}
+
+SimulatorOptions checked(double hours, std::uint64_t seed) {
+  SimulatorOptions o;
+  o.hours = hours;
+  o.seed = seed;
+  o.validate_plans = true;
+  return o;
+}
+
+void expectSafeAndValid(const SimResult& r) {
+  EXPECT_EQ(r.metrics.safety_violations, 0u);
+  for (const SafetyViolation& v : r.violations) ADD_FAILURE() << toString(v.kind) << " at " << v.first_seen;
+  EXPECT_GT(r.metrics.safety_checks, 0u);
+  EXPECT_GT(r.metrics.plans_validated, 0u);
+  EXPECT_EQ(r.metrics.invalid_plans, 0u);
+  for (const std::string& p : r.invalid_plans) ADD_FAILURE() << p;
+  EXPECT_EQ(r.metrics.deliveries_lost, 0u);
+}
+
+std::string traceOf(const SimScenario& scenario, SimulatorOptions options) {
+  std::ostringstream out;
+  options.trace = &out;
+  Simulator(scenario, options).run();
+  return out.str();
+}
+
+TEST(SimulatorTest, TheSameSeedGivesTheSameTraceByteForByte) {
+  SimScenario s = demoDay();
+  s.rate_per_hour = 30.0;
+  SimulatorOptions o = checked(0.5, 11);
+  o.validate_plans = false;
+  o.speed_noise = 0.05;
+  o.faults.mtbf_s = 900.0;
+  o.faults.mttr_s = 60.0;
+  o.faults.delays_per_hour = 6.0;
+  const std::string first = traceOf(s, o);
+  EXPECT_EQ(first, traceOf(s, o));
+  EXPECT_GT(std::count(first.begin(), first.end(), '\n'), 100);
+  EXPECT_NE(first.find("\"type\":\"fault\""), std::string::npos);
+  EXPECT_NE(first.find("\"type\":\"delivered\""), std::string::npos);
+  o.seed = 12;  // and it is the seed that fixes it
+  EXPECT_NE(first, traceOf(s, o));
+}
+
+TEST(SimulatorTest, WithFaultsAndDelaysEveryDeliveryIsDoneSafely) {
+  SimulatorOptions o = checked(1.0, 5);
+  o.faults.mtbf_s = 1200.0;
+  o.faults.mttr_s = 60.0;
+  o.faults.delays_per_hour = 10.0;
+  const SimResult r = Simulator(demoDay(), o).run();
+  expectSafeAndValid(r);
+  EXPECT_GT(r.metrics.faults, 0u);
+  EXPECT_GT(r.metrics.delays, 0u);
+  EXPECT_EQ(r.metrics.deliveries_released, 15u);
+  EXPECT_EQ(r.metrics.deliveries_done, 15u);
+  EXPECT_EQ(r.metrics.deliveries_pending, 0u);
+  EXPECT_GT(r.metrics.distance_m, 0.0);
+  EXPECT_EQ(r.completions.size(), 15u);
+}
+
+TEST(SimulatorTest, ARobotBrokenDownForGoodIsRoutedAroundAndItsDeliveriesGoToOthers) {
+  SimulatorOptions o = checked(1.0, 5);
+  o.faults.scripted.push_back({2, 60.0, common::kInfiniteTime});
+  std::ostringstream trace;
+  o.trace = &trace;
+  const SimResult r = Simulator(demoDay(), o).run();
+  expectSafeAndValid(r);
+  EXPECT_EQ(r.metrics.faults, 1u);
+  EXPECT_EQ(r.metrics.repairs, 0u);
+  EXPECT_GT(r.metrics.reassigned, 0u);
+  EXPECT_EQ(r.metrics.deliveries_done, 15u);
+  EXPECT_EQ(r.metrics.deliveries_pending, 0u);
+  // Nothing is delivered by robot 2 after its breakdown.
+  std::istringstream lines(trace.str());
+  std::string line;
+  bool broken = false;
+  while (std::getline(lines, line)) {
+    if (line.find("\"type\":\"fault\",\"robot\":2") != std::string::npos) broken = true;
+    if (broken) {
+      EXPECT_EQ(line.find("\"type\":\"delivered\",\"robot\":2,"), std::string::npos) << line;
+    }
+  }
+  EXPECT_TRUE(broken);
+}
+
+// As `rail_planner simulate --config config/workshop_demo.yaml --rate 10
+// --robots 2 --hours 8 --faults 3600,120 --seed 23` (with 2 s samples).
+TEST(SimulatorTest, EightHoursOnTheDemoWorkshopWithFaultsLoseNothing) {
+  SimScenario s = demoDay();
+  s.notifications.clear();
+  s.delivery = withFleet(s.workshop, workshopDeliverySetup(s.workshop), 2);
+  s.rate_per_hour = 10.0;
+  SimulatorOptions o = checked(8.0, 23);
+  o.sample_period_s = 2.0;
+  o.stream_until_s = 7.5 * 3600.0;  // the last half hour drains what is left
+  o.faults.mtbf_s = 3600.0;
+  o.faults.mttr_s = 120.0;
+  const SimResult r = Simulator(s, o).run();
+  expectSafeAndValid(r);
+  EXPECT_GT(r.metrics.faults, 0u);
+  EXPECT_GT(r.metrics.deliveries_released, 50u);
+  EXPECT_EQ(r.metrics.deliveries_done, r.metrics.deliveries_released);
+  EXPECT_EQ(r.metrics.deliveries_pending, 0u);
+}
+
+TEST(SimulatorTest, RefusesUnusableOptions) {
+  SimulatorOptions o;
+  o.hours = 0.0;
+  EXPECT_THROW(Simulator(demoDay(), o), std::invalid_argument);
+  o = SimulatorOptions();
+  o.faults.mttr_s = -1.0;
+  EXPECT_THROW(Simulator(demoDay(), o), std::invalid_argument);
+  SimScenario s = demoDay();
+  s.delivery.robots.clear();
+  EXPECT_THROW(Simulator(s, SimulatorOptions()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rail_planner::sim
