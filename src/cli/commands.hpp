@@ -35,4 +35,7 @@ void registerFleetCommands(CLI::App& app);
 /// `dispatch --config FILE --tasks FILE` (src/cli/dispatch_command.cpp)
 void registerDispatchCommand(CLI::App& app);
 
+/// `simulate --config FILE [--tasks FILE | --rate N] --robots N --hours H --seed S --out DIR` (src/cli/simulate_command.cpp)
+void registerSimulateCommand(CLI::App& app);
+
 }  // namespace rail_planner::cli

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   rail_planner::cli::registerDispatchCommand(app);
   rail_planner::cli::registerPlanCommand(app);
   rail_planner::cli::registerRouteCommand(app);
+  rail_planner::cli::registerSimulateCommand(app);
   rail_planner::cli::registerUwbCommands(app);
   rail_planner::cli::registerValidateCommand(app);
   try {

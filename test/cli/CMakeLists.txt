@@ -210,4 +210,29 @@ if(TARGET rail_planner_cli)
   rail_planner_cli_test(locate_missing_file
     "locate|--anchors|${data}/no_such_anchors.csv|--measurements|${data}/no_such.csv|--out|${out}/x.csv" 105
     "-DEXPECT_STDERR=--anchors: File does not exist")
+
+  # simulate: the demo day with faults; a Poisson stream; bad input leaves no output directory.
+  set(demo_tasks ${PROJECT_SOURCE_DIR}/config/tasks/demo_tasks.yaml)
+  rail_planner_cli_test(simulate_demo
+    "simulate|--config|${demo}|--tasks|${demo_tasks}|--robots|6|--hours|1|--faults|1800,60|--delays|6|--seed|2|--out|${out}/sim_demo" 0
+    "-DEXPECT_STDOUT=deliveries released +15\n  deliveries done +15\n.*deliveries lost +0\n.*safety violations +0 \\([1-9][0-9]* checks\\).*wrote [^\n]*throughput.svg"
+    "-DEXPECT_STDERR=simulate: 1.00 of 1.00 h simulated \\(100 %\\)"
+    "-DOUT_FILE=${out}/sim_demo/trace.jsonl"
+    "-DEXPECT_FILE=^{\"t\":0.000,\"type\":\"plan\".*\"type\":\"notification\".*\"type\":\"delivered\".*\"type\":\"end\"")
+  rail_planner_cli_test(simulate_rate_greedy
+    "simulate|--config|${demo}|--rate|40|--robots|4|--hours|0.25|--dispatcher|greedy|--seed|2|--out|${out}/sim_rate" 0
+    "-DEXPECT_STDOUT=simulate: workshop_demo, 4 robots, 0.25 h, seed 2, dispatcher greedy, Poisson.*deliveries done +[1-9]"
+    "-DOUT_FILE=${out}/sim_rate/spacetime.svg"
+    "-DEXPECT_FILE=<svg")
+  rail_planner_cli_test(simulate_bad_tasks
+    "simulate|--config|${demo}|--tasks|${PROJECT_SOURCE_DIR}/test/tasks/data/bad_tasks.yaml|--robots|2|--hours|1|--seed|1|--out|${out}/sim_bad" 2
+    "-DEXPECT_STDERR=bad_tasks.yaml:[0-9]+:[0-9]+: "
+    "-DEXPECT_ABSENT=${out}/sim_bad")
+  rail_planner_cli_test(simulate_bad_faults
+    "simulate|--config|${demo}|--rate|10|--robots|2|--hours|1|--faults|1800|--seed|1|--out|${out}/sim_bad_faults" 105
+    "-DEXPECT_STDERR=--faults: expected MTBF,MTTR"
+    "-DEXPECT_ABSENT=${out}/sim_bad_faults")
+  rail_planner_cli_test(simulate_needs_work
+    "simulate|--config|${demo}|--robots|2|--hours|1|--seed|1|--out|${out}/sim_no_work" 106
+    "-DEXPECT_ABSENT=${out}/sim_no_work")
 endif()
