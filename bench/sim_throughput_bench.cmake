@@ -1,0 +1,1 @@
+rail_planner_add_bench(sim_throughput_bench SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/sim_throughput_bench.cpp)
