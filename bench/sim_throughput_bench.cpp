@@ -26,6 +26,7 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <stdexcept>
 #include <string>
 
 #include "rail_planner/sim/simulator.hpp"
@@ -91,7 +92,12 @@ void BM_Simulate(benchmark::State& state) {
   }
   const auto robots = static_cast<std::size_t>(state.range(1));
   sim::SimScenario scenario = *b;
-  scenario.delivery = sim::withFleet(scenario.workshop, scenario.delivery, robots);
+  try {
+    scenario.delivery = sim::withFleet(scenario.workshop, scenario.delivery, robots);
+  } catch (const std::invalid_argument& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
   scenario.workshop.fleet.clear();  // the session's robots are the setup's
   scenario.rate_per_hour = 8.0 * static_cast<double>(robots);
   sim::SimulatorOptions o;

@@ -43,13 +43,18 @@ tasks::DeliverySetup withFleet(const track::WorkshopConfig& workshop, tasks::Del
     near_depot.insert(d.station);
     for (const track::Adjacent& a : map.neighbours(d.station)) near_depot.insert(a.station);
   }
-  std::vector<common::StationIndex> free;
+  // Junctions of two segments first (spread evenly), then the other junctions.
+  std::vector<common::StationIndex> free, more;
   for (common::StationIndex s = 0; s < map.stationCount(); ++s) {
-    if (map.station(s).kind != track::StationKind::Junction || map.neighbours(s).size() != 2) continue;
+    if (map.station(s).kind != track::StationKind::Junction) continue;
     if (near_depot.count(s) != 0 || taken.count(s) != 0) continue;
-    free.push_back(s);
+    (map.neighbours(s).size() == 2 ? free : more).push_back(s);
   }
   const std::size_t needed = robots - setup.robots.size();
+  if (free.size() < needed) {
+    for (std::size_t i = 0; free.size() < needed && i < more.size(); ++i) free.push_back(more[i]);
+    std::sort(free.begin(), free.end());
+  }
   if (free.size() < needed) {
     throw std::invalid_argument("[withFleet] " + workshop.name + " has " + std::to_string(free.size()) +
                                 " free junctions to park " + std::to_string(needed) + " more robots on");

@@ -39,7 +39,8 @@ tasks::DeliverySetup workshopDeliverySetup(const track::WorkshopConfig& workshop
  * A fleet of `robots` for a setup: its own robots first (up to `robots`), then
  * new ones, numbered on from the largest id, each starting at (and going home
  * to) a junction of two segments that is no neighbour of a depot, spread
- * evenly over the map's junctions; payload: the largest of the setup's
+ * evenly over the map's junctions (when those run out, the other junctions
+ * too); payload: the largest of the setup's
  * robots (or of the workshop's fleet; else 40 kg); priorities 1..10 in turn.
  * @param workshop the workshop
  * @param setup the setup (its robots are kept in order)

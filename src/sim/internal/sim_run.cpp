@@ -251,7 +251,7 @@ void SimRun::breakDown(Bot& b, common::Time t) {
   // a breakdown drawn while the robot drives takes effect when it next
   // stands in a station zone (waiting there, or at the end of its leg).
   const bool standing = s.mode == MotionMode::Waiting || s.mode == MotionMode::Delayed || s.mode == MotionMode::Idle;
-  if (under_way && (s.station == common::kNoStation || !standing)) return;
+  if (s.station == common::kNoStation || !standing) return;
   if (under_way && b.model->lag() > 0.0 && s.on_route) {
     // Behind its plan: tell the session first, so that its plan has the
     // robot where it really stands.
