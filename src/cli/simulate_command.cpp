@@ -220,9 +220,12 @@ void runSimulate(const SimulateArguments& args) {
       std::printf("safety: %s\n", r.violations[i].describe(scenario.workshop.track).c_str());
     }
     for (const std::string& p : r.invalid_plans) std::printf("validator: %s\n", p.c_str());
-    for (const auto& entry : fs::directory_iterator(staging)) {
-      const fs::path target = fs::path(args.out) / entry.path().filename();
-      fs::rename(entry.path(), target);
+    std::vector<fs::path> written;
+    for (const auto& entry : fs::directory_iterator(staging)) written.push_back(entry.path());
+    std::sort(written.begin(), written.end());
+    for (const fs::path& file : written) {
+      const fs::path target = fs::path(args.out) / file.filename();
+      fs::rename(file, target);
       std::printf("wrote %s\n", target.string().c_str());
     }
     fs::remove_all(staging);
