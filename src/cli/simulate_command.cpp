@@ -122,8 +122,8 @@ io::LineChart throughputChart(const sim::SimResult& r, double hours) {
   for (const common::Time t : r.completions) {
     per_bin[static_cast<std::size_t>(std::min(bins - 1, static_cast<int>(t / width)))] += 1.0;
   }
-  io::PlotSeries rate{"deliveries per hour in the interval", {}, {}, "", false, true};
-  io::PlotSeries mean{"mean since the start", {}, {}, "", true, false};
+  io::PlotSeries rate{"per interval", {}, {}, "", false, true};
+  io::PlotSeries mean{"mean so far", {}, {}, "", true, false};
   double total = 0.0;
   for (int i = 0; i < bins; ++i) {
     total += per_bin[static_cast<std::size_t>(i)];
