@@ -508,13 +508,27 @@ void SimRun::announceLag(Bot& b, common::Time t) {
   }
   b.announced_at = t;
   b.announced_lag_s = lag;
-  const common::StationIndex where = now.station != common::kNoStation ? now.station : now.to;
+  common::StationIndex where = now.station != common::kNoStation ? now.station : now.to;
   const auto start = Clock::now();
-  const session::SessionResult late = session_.robotLate(b.spec.id, where, lag, t);
+  session::SessionResult late = session_.robotLate(b.spec.id, where, lag, t);
+  if (!late.applied() && now.station != common::kNoStation) {
+    // Its plan has it out of this zone already (it should have set off):
+    // the station its plan has it driving into.
+    const auto& visits = b.model->reservation()->visits;
+    for (std::size_t i = 0; i + 1 < visits.size(); ++i) {
+      if (visits[i].station != now.station) continue;
+      where = visits[i + 1].station;
+      late = session_.robotLate(b.spec.id, where, lag, t);
+      break;
+    }
+  }
   if (late.applied()) {
     ++m_.lag_events;
     trace_.write(TraceLine(t, "lag").add("robot", b.spec.id).add("station", session_.map().station(where).id)
                      .add("lag_s", lag));
+  } else {
+    trace_.write(TraceLine(t, "lag_refused").add("robot", b.spec.id).add("station", session_.map().station(where).id)
+                     .add("lag_s", lag).add("message", late.message));
   }
   took(late, b.spec.id, t, msSince(start), nullptr);
 }
