@@ -70,7 +70,7 @@ TEST(SimulatorTest, TheSameSeedGivesTheSameTraceByteForByte) {
 }
 
 TEST(SimulatorTest, WithFaultsAndDelaysEveryDeliveryIsDoneSafely) {
-  SimulatorOptions o = checked(1.0, 6);  // seeds 4 and 5 do not pass (docs/simulator.md, known limits)
+  SimulatorOptions o = checked(1.0, 6);  // seed 7 has one episode (docs/simulator.md, known limits)
   o.faults.mtbf_s = 1200.0;
   o.faults.mttr_s = 60.0;
   o.faults.delays_per_hour = 10.0;
