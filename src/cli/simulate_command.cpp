@@ -47,6 +47,7 @@ struct SimulateArguments {
   double horizon_s = 0.0;
   double late_tolerance_s = 0.0;
   std::string window;  // "T0,T1"
+  bool validate = false;
   std::uint64_t seed = 1;
   std::string out;
 };
@@ -159,6 +160,7 @@ void runSimulate(const SimulateArguments& args) {
   sim::SimulatorOptions options;
   options.hours = args.hours;
   options.seed = args.seed;
+  options.validate_plans = args.validate;
   options.speed_noise = args.speed_noise;
   options.dispatcher = args.dispatcher == "greedy" ? tasks::Algorithm::Greedy : tasks::Algorithm::RegretLocalSearch;
   if (args.horizon_s > 0.0) options.horizon_s = args.horizon_s;
@@ -271,6 +273,8 @@ void registerSimulateCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   command->add_option("--window", args->window, "T0,T1: the window of spacetime.svg, s (default 0,600)")
       ->check(pairOf("T0,T1", 1));
+  command->add_flag("--validate", args->validate,
+                    "put every plan the session makes through the independent validator (slower; exit 3 on an invalid one)");
   command->add_option("--seed", args->seed, "the seed: the same seed gives the same trace")->required();
   command->add_option("--out", args->out, "output directory (trace.jsonl, spacetime.svg, throughput.svg)")->required();
   command->callback([args]() { runSimulate(*args); });

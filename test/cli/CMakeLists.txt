@@ -214,13 +214,13 @@ if(TARGET rail_planner_cli)
   # simulate: the demo day with faults; a Poisson stream; bad input leaves no output directory.
   set(demo_tasks ${PROJECT_SOURCE_DIR}/config/tasks/demo_tasks.yaml)
   rail_planner_cli_test(simulate_demo
-    "simulate|--config|${demo}|--tasks|${demo_tasks}|--robots|6|--hours|1|--faults|1800,60|--delays|6|--seed|2|--out|${out}/sim_demo" 0
-    "-DEXPECT_STDOUT=deliveries released +15\n  deliveries done +15\n.*deliveries lost +0\n.*safety violations +0 \\([1-9][0-9]* checks\\).*wrote [^\n]*throughput.svg"
+    "simulate|--config|${demo}|--tasks|${demo_tasks}|--robots|6|--hours|1|--faults|1800,60|--delays|6|--validate|--seed|2|--out|${out}/sim_demo" 0
+    "-DEXPECT_STDOUT=deliveries released +15\n  deliveries done +15\n.*deliveries lost +0\n.*safety violations +0 \\([1-9][0-9]* checks\\)\n  plans validated +[1-9][0-9]* \\(0 invalid\\).*wrote [^\n]*throughput.svg"
     "-DEXPECT_STDERR=simulate: 1.00 of 1.00 h simulated \\(100 %\\)"
     "-DOUT_FILE=${out}/sim_demo/trace.jsonl"
     "-DEXPECT_FILE=^{\"t\":0.000,\"type\":\"plan\".*\"type\":\"notification\".*\"type\":\"delivered\".*\"type\":\"end\"")
   rail_planner_cli_test(simulate_rate_greedy
-    "simulate|--config|${demo}|--rate|40|--robots|4|--hours|0.25|--dispatcher|greedy|--seed|2|--out|${out}/sim_rate" 0
+    "simulate|--config|${demo}|--rate|40|--robots|4|--hours|0.25|--dispatcher|greedy|--validate|--seed|2|--out|${out}/sim_rate" 0
     "-DEXPECT_STDOUT=simulate: workshop_demo, 4 robots, 0.25 h, seed 2, dispatcher greedy, Poisson.*deliveries done +[1-9]"
     "-DOUT_FILE=${out}/sim_rate/spacetime.svg"
     "-DEXPECT_FILE=<svg")

@@ -55,7 +55,6 @@ TEST(SimulatorTest, TheSameSeedGivesTheSameTraceByteForByte) {
   SimScenario s = demoDay();
   s.rate_per_hour = 30.0;
   SimulatorOptions o = checked(0.5, 11);
-  o.validate_plans = false;
   o.speed_noise = 0.05;
   o.faults.mtbf_s = 900.0;
   o.faults.mttr_s = 60.0;
@@ -67,6 +66,11 @@ TEST(SimulatorTest, TheSameSeedGivesTheSameTraceByteForByte) {
   EXPECT_NE(first.find("\"type\":\"delivered\""), std::string::npos);
   o.seed = 12;  // and it is the seed that fixes it
   EXPECT_NE(first, traceOf(s, o));
+  // Every plan of those runs went through the validator.
+  o.seed = 11;
+  const SimResult r = Simulator(s, o).run();
+  EXPECT_GT(r.metrics.plans_validated, 0u);
+  EXPECT_EQ(r.metrics.invalid_plans, 0u);
 }
 
 TEST(SimulatorTest, WithFaultsAndDelaysEveryDeliveryIsDoneSafely) {
