@@ -21,6 +21,26 @@ if(TARGET rail_planner_cli)
   rail_planner_cli_test(render "render|--config|${demo}|--out|${CMAKE_CURRENT_BINARY_DIR}/map.svg" 0
     "-DEXPECT_STDOUT=wrote .*map.svg")
 
+  # map generate --kind oht: a one-way OHT fab the loader reads and render draws with arrows.
+  set(oht ${CMAKE_CURRENT_BINARY_DIR}/oht_fab.yaml)
+  rail_planner_cli_test(map_generate_oht "map|generate|--kind|oht|--bays|8|--tools-per-bay|40|--seed|3|--robots|50|--out|${oht}" 0
+    "-DEXPECT_STDOUT=wrote .*oht_fab.yaml: 1064 stations, [0-9]+ segments \\(all one-way\\), 320 tool ports, 8 stockers, 50 robots"
+    "-DOUT_FILE=${oht}" "-DEXPECT_FILE=direction: forward")
+  set_tests_properties(cli.map_generate_oht PROPERTIES FIXTURES_SETUP oht_map)
+  rail_planner_cli_test(map_generate_info "map|info|${oht}" 0
+    "-DEXPECT_STDOUT=^1064 stations, .*8 material stations, 320 workstations, 736 junctions.*fleet: 50 robots.*no warnings")
+  rail_planner_cli_test(map_generate_render "render|--config|${oht}|--out|${CMAKE_CURRENT_BINARY_DIR}/oht_fab.svg" 0
+    "-DOUT_FILE=${CMAKE_CURRENT_BINARY_DIR}/oht_fab.svg" "-DEXPECT_FILE=<g class=\"one-way\">[^<]*<polygon")
+  set_tests_properties(cli.map_generate_info cli.map_generate_render PROPERTIES FIXTURES_REQUIRED oht_map)
+  rail_planner_cli_test(map_generate_bad_bays "map|generate|--kind|oht|--bays|0|--tools-per-bay|4|--out|${out}/bad.yaml" 2
+    "-DEXPECT_STDERR=error: map generate: --bays must be an integer in \\[1, ")
+  rail_planner_cli_test(map_generate_bad_number "map|generate|--kind|oht|--bays|4|--tools-per-bay|4x|--out|${out}/bad.yaml" 2
+    "-DEXPECT_STDERR=error: map generate: --tools-per-bay must be an integer .*got '4x'")
+  rail_planner_cli_test(map_generate_bad_kind "map|generate|--kind|grid|--bays|4|--tools-per-bay|4" 2
+    "-DEXPECT_STDERR=--kind must be oht, got 'grid'.*--out FILE.yaml is required")
+  rail_planner_cli_test(map_generate_too_many_robots "map|generate|--kind|oht|--bays|2|--tools-per-bay|4|--robots|9|--out|${out}/bad.yaml" 2
+    "-DEXPECT_STDERR=--robots must be between 0 and the 8 tool ports, got 9")
+
   # Tests whose output names "SKIPPED:" (run_cli.cmake, REQUIRE absent) are skipped.
   function(rail_planner_cli_skippable name)
     set_tests_properties(cli.${name} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")

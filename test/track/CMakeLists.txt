@@ -3,4 +3,5 @@ rail_planner_add_test(track_test SOURCES
   workshop_loader_test.cpp
   raster_loader_test.cpp
   moving_ai_loader_test.cpp
+  oht_layout_test.cpp
   workshop_session_test.cpp)
