@@ -83,16 +83,9 @@ void runFleet(const FleetArguments& args) {
   options.max_restarts = args.restarts;
   options.unplanned_starts =
       args.lazy_starts ? planning::UnplannedStarts::Lazy : planning::UnplannedStarts::Held;
-  // The config-space solvers (pibt, lacam, auto's fallback) do not honour
-  // one-way segments yet: on such a track only the prioritized planner runs.
-  planning::FleetSolver solver = *planning::parseFleetSolver(args.solver);
-  if (config.track.oneWayCount() > 0) {
-    if (solver == planning::FleetSolver::Pibt || solver == planning::FleetSolver::Lacam) {
-      throw std::runtime_error("--solver " + args.solver +
-                               " does not honour one-way segments yet: use prioritized or auto");
-    }
-    solver = planning::FleetSolver::Prioritized;
-  }
+  // Every solver honours one-way segments (the config-space ones step only
+  // the way a segment allows).
+  const planning::FleetSolver solver = *planning::parseFleetSolver(args.solver);
   const auto started = std::chrono::steady_clock::now();
   planning::FleetPlan plan = planning::planFleetWith(planner, requests, options, solver);
   // The anytime improver within what is left of the time limit.

@@ -61,7 +61,7 @@ double secondsSince(Clock::time_point started) {
   return std::chrono::duration<double>(Clock::now() - started).count();
 }
 
-// Breadth-first step count between two cells (-1 when none).
+// Breadth-first step count between two cells, one-way segments only their way (-1 when none).
 std::int64_t shortestSteps(const track::TrackMap& map, StationIndex from, StationIndex to) {
   std::vector<std::int64_t> distance(map.stationCount(), -1);
   std::vector<StationIndex> queue{from};
@@ -70,7 +70,7 @@ std::int64_t shortestSteps(const track::TrackMap& map, StationIndex from, Statio
     const StationIndex v = queue[head];
     if (v == to) return distance[v];
     for (const track::Adjacent& a : map.neighbours(v)) {
-      if (distance[a.station] >= 0) continue;
+      if (!a.drivable || distance[a.station] >= 0) continue;
       distance[a.station] = distance[v] + 1;
       queue.push_back(a.station);
     }

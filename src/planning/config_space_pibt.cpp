@@ -16,10 +16,20 @@ StepGraph::StepGraph(const track::TrackMap& map, const std::vector<std::uint8_t>
   for (StationIndex v = 0; v < map.stationCount(); ++v) {
     if (!blocked_[v]) {
       for (const track::Adjacent& adjacent : map.neighbours(v)) {
-        if (!blocked_[adjacent.station]) neighbours_.push_back(adjacent.station);
+        if (adjacent.drivable && !blocked_[adjacent.station]) neighbours_.push_back(adjacent.station);
       }
     }
     offsets_.push_back(static_cast<std::uint32_t>(neighbours_.size()));
+  }
+  if (map.oneWayCount() == 0) return;
+  // Counting sort of the steps by their target.
+  in_offsets_.assign(map.stationCount() + 1, 0);
+  for (const StationIndex u : neighbours_) ++in_offsets_[u + 1];
+  for (std::size_t v = 0; v < map.stationCount(); ++v) in_offsets_[v + 1] += in_offsets_[v];
+  in_neighbours_.resize(neighbours_.size());
+  std::vector<std::uint32_t> fill(in_offsets_.begin(), in_offsets_.end() - 1);
+  for (StationIndex v = 0; v < map.stationCount(); ++v) {
+    for (const StationIndex* u = begin(v); u != end(v); ++u) in_neighbours_[fill[*u]++] = v;
   }
 }
 
@@ -30,9 +40,12 @@ std::vector<std::uint32_t> StepGraph::distancesTo(StationIndex goal) const {
   queue.reserve(size());
   distance[goal] = 0;
   queue.push_back(goal);
+  const bool two_way = in_offsets_.empty();
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const StationIndex v = queue[head];
-    for (const StationIndex* u = begin(v); u != end(v); ++u) {
+    const StationIndex* first = two_way ? begin(v) : &in_neighbours_[in_offsets_[v]];
+    const StationIndex* last = two_way ? end(v) : &in_neighbours_[in_offsets_[v + 1]];
+    for (const StationIndex* u = first; u != last; ++u) {
       if (distance[*u] != kUnreachable) continue;
       distance[*u] = distance[v] + 1;
       queue.push_back(*u);
@@ -216,7 +229,8 @@ bool PibtGenerator::place(std::uint32_t robot, std::uint32_t pusher) {
       if (!moved) continue;  // it could not make way: next choice
     }
     if (partner != kNoRobot && u != here && to[partner] == common::kNoStation &&
-        occupied_next_[here] == kNoRobot && !closesRing(partner, here)) {
+        occupied_next_[here] == kNoRobot && graph_.canStep(from[partner], here) &&
+        !closesRing(partner, here)) {
       occupied_next_[here] = partner;
       touched_.push_back(here);
       to[partner] = here;

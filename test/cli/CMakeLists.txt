@@ -80,10 +80,17 @@ if(TARGET rail_planner_cli)
   rail_planner_cli_test(fleet_lane_validates "validate|--config|${lane}|${out}/fleet_lane.json" 0
     "-DEXPECT_STDOUT=fleet_lane.json: conflict-free: 3 robots")
   set_tests_properties(cli.fleet_lane_validates PROPERTIES FIXTURES_REQUIRED fleet_lane)
-  # One-way segments: the config-space solvers refuse them; auto plans the long way round.
+  # One-way segments: every solver plans the long way round (1, 4, 3, 2), validated.
   set(ring ${data}/one_way_ring.yaml)
-  rail_planner_cli_test(fleet_one_way_lacam "fleet|--config|${ring}|--requests|${data}/one_way_ring_requests.yaml|--solver|lacam" 1
-    "-DEXPECT_STDERR=--solver lacam does not honour one-way segments yet")
+  foreach(solver lacam pibt)
+    rail_planner_cli_test(fleet_one_way_${solver} "fleet|--config|${ring}|--requests|${data}/one_way_ring_requests.yaml|--solver|${solver}|--out|${out}/fleet_ring_${solver}.json" 0
+      "-DEXPECT_STDOUT=robot 1 \\(P1\\): 1 -> 2, arrives .*1/1 planned"
+      "-DOUT_FILE=${out}/fleet_ring_${solver}.json")
+    set_tests_properties(cli.fleet_one_way_${solver} PROPERTIES FIXTURES_SETUP fleet_ring_${solver})
+    rail_planner_cli_test(fleet_one_way_${solver}_validates "validate|--config|${ring}|${out}/fleet_ring_${solver}.json" 0
+      "-DEXPECT_STDOUT=fleet_ring_${solver}.json: conflict-free: 1 robots")
+    set_tests_properties(cli.fleet_one_way_${solver}_validates PROPERTIES FIXTURES_REQUIRED fleet_ring_${solver})
+  endforeach()
   rail_planner_cli_test(fleet_one_way_auto "fleet|--config|${ring}|--requests|${data}/one_way_ring_requests.yaml|--out|${out}/fleet_ring.json" 0
     "-DOUT_FILE=${out}/fleet_ring.json")
   set_tests_properties(cli.fleet_one_way_auto PROPERTIES FIXTURES_SETUP fleet_ring)

@@ -7,4 +7,5 @@ rail_planner_add_test(planning_test SOURCES
   config_space_timing_test.cpp
   plan_improver_test.cpp
   priority_order_test.cpp
-  one_way_planner_test.cpp)
+  one_way_planner_test.cpp
+  one_way_config_space_test.cpp)

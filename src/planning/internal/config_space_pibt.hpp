@@ -19,6 +19,9 @@ inline constexpr std::uint32_t kNoRobot = std::numeric_limits<std::uint32_t>::ma
 inline constexpr std::uint32_t kUnreachable = std::numeric_limits<std::uint32_t>::max();
 
 /// The track as steps see it: compressed adjacency, parked stations cut out.
+/// begin()/end() list the stations a robot may step to (a one-way segment
+/// only its way: track::Adjacent::drivable); distancesTo() searches the
+/// reverse of those steps.
 class StepGraph {
  public:
   /// @param map the track
@@ -30,6 +33,13 @@ class StepGraph {
   const common::StationIndex* begin(common::StationIndex v) const { return &neighbours_[offsets_[v]]; }
   const common::StationIndex* end(common::StationIndex v) const { return &neighbours_[offsets_[v + 1]]; }
   std::size_t degree(common::StationIndex v) const { return offsets_[v + 1] - offsets_[v]; }
+  /// True when a robot may step from → to (joined, that way allowed, neither parked).
+  bool canStep(common::StationIndex from, common::StationIndex to) const {
+    for (const common::StationIndex* u = begin(from); u != end(from); ++u) {
+      if (*u == to) return true;
+    }
+    return false;
+  }
 
   /// Breadth-first step counts to `goal` (kUnreachable where none).
   std::vector<std::uint32_t> distancesTo(common::StationIndex goal) const;
@@ -37,6 +47,10 @@ class StepGraph {
  private:
   std::vector<std::uint32_t> offsets_;
   std::vector<common::StationIndex> neighbours_;
+  /// The reverse steps (who may step to v), for distancesTo(); only filled when
+  /// the map has one-way segments (otherwise they are the steps themselves).
+  std::vector<std::uint32_t> in_offsets_;
+  std::vector<common::StationIndex> in_neighbours_;
   std::vector<std::uint8_t> blocked_;
 };
 
