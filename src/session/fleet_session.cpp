@@ -84,27 +84,77 @@ const SessionOptions& checked(const SessionOptions& options) {
   return options;
 }
 
-/// Connected component of every station (a request between two has a route iff equal).
+/// Strongly connected component of every station, driving one-way segments only
+/// their way (Kosaraju, iterative): two stations with the same label reach each
+/// other. On a two-way map these are the connected components.
 std::vector<int> components(const track::TrackMap& map) {
-  std::vector<int> label(map.stationCount(), -1);
-  int next = 0;
-  for (StationIndex s = 0; s < map.stationCount(); ++s) {
-    if (label[s] >= 0) continue;
-    std::vector<StationIndex> stack{s};
-    label[s] = next;
+  const std::size_t n = map.stationCount();
+  // Pass 1: stations in the order their forward depth-first search finishes.
+  std::vector<StationIndex> finished;
+  finished.reserve(n);
+  std::vector<char> seen(n, 0);
+  std::vector<std::pair<StationIndex, std::size_t>> stack;  // station, next neighbour to try
+  for (StationIndex root = 0; root < n; ++root) {
+    if (seen[root]) continue;
+    seen[root] = 1;
+    stack.push_back({root, 0});
     while (!stack.empty()) {
-      const StationIndex at = stack.back();
-      stack.pop_back();
-      for (const auto& n : map.neighbours(at)) {
-        if (label[n.station] < 0) {
-          label[n.station] = next;
-          stack.push_back(n.station);
-        }
+      auto& [at, next] = stack.back();
+      const auto& neighbours = map.neighbours(at);
+      if (next == neighbours.size()) {
+        finished.push_back(at);
+        stack.pop_back();
+        continue;
+      }
+      const track::Adjacent& a = neighbours[next++];
+      if (a.drivable && !seen[a.station]) {
+        seen[a.station] = 1;
+        stack.push_back({a.station, 0});
       }
     }
-    ++next;
+  }
+  // Pass 2: against the driving direction, latest finished first.
+  std::vector<int> label(n, -1);
+  int next_label = 0;
+  std::vector<StationIndex> todo;
+  for (auto it = finished.rbegin(); it != finished.rend(); ++it) {
+    if (label[*it] >= 0) continue;
+    label[*it] = next_label;
+    todo.push_back(*it);
+    while (!todo.empty()) {
+      const StationIndex at = todo.back();
+      todo.pop_back();
+      for (const track::Adjacent& a : map.neighbours(at)) {
+        // a.station may drive to `at` when the segment allows the way a.station → at.
+        if (label[a.station] >= 0 || !map.segment(a.segment).allowsFrom(a.station)) continue;
+        label[a.station] = next_label;
+        todo.push_back(a.station);
+      }
+    }
+    ++next_label;
   }
   return label;
+}
+
+/// Whether `to` can be reached from `from` driving one-way segments only their way.
+bool reachable(const track::TrackMap& map, const std::vector<int>& component, StationIndex from,
+               StationIndex to) {
+  if (component[from] == component[to]) return true;
+  if (map.oneWayCount() == 0) return false;  // two-way: the components are the whole answer
+  std::vector<char> seen(map.stationCount(), 0);
+  std::vector<StationIndex> stack{from};
+  seen[from] = 1;
+  while (!stack.empty()) {
+    const StationIndex at = stack.back();
+    stack.pop_back();
+    for (const track::Adjacent& a : map.neighbours(at)) {
+      if (!a.drivable || seen[a.station]) continue;
+      if (a.station == to) return true;
+      seen[a.station] = 1;
+      stack.push_back(a.station);
+    }
+  }
+  return false;
 }
 
 bool sameKinematics(const track::Kinematics& a, const track::Kinematics& b) {
@@ -502,7 +552,7 @@ SessionResult FleetSession::addRequest(const planning::Request& request, Time no
   if (request.priority < 1) return rejected(who + ": priority must be >= 1, got " + std::to_string(request.priority));
   if (!std::isfinite(request.release_time)) return rejected(who + ": release must be finite");
   if (const auto bad = s.checkEvent(request.robot, now, false)) return *bad;
-  if (s.component[request.start] != s.component[request.goal]) {
+  if (!reachable(s.config.track, s.component, request.start, request.goal)) {
     return rejected("no route from " + s.stationText(request.start) + " to " + s.stationText(request.goal));
   }
   // The coordinator's refusals, checked here because it would record the

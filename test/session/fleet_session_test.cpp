@@ -505,3 +505,31 @@ TEST(FleetSessionTest, EventsGoThroughAndReportWhatChanged) {
 
 }  // namespace
 }  // namespace rail_planner::session
+
+namespace rail_planner::session {
+namespace {
+
+// The request pre-check follows one-way segments: a goal the direction cuts
+// off is rejected up front; one reachable only one way is planned that way.
+TEST(FleetSessionTest, ReachabilityPreCheckFollowsOneWaySegments) {
+  track::TrackMap map;
+  for (int i = 0; i < 4; ++i) {
+    map.addStation({i + 1, track::StationKind::Junction, {10.0 * i, 0.0}, ""});
+  }
+  map.addSegment(0, 1, std::nullopt, track::SegmentDirection::Forward);
+  map.addSegment(1, 2, std::nullopt, track::SegmentDirection::Forward);
+  map.addSegment(2, 3);
+  FleetSession session(workshop(map));
+  ASSERT_TRUE(session.start({}));
+  const SessionResult with = session.addRequest(coordination::test::request(1, 1, 0, 3), 0.0);
+  ASSERT_TRUE(with.applied()) << with.message;
+  expectValid(session, "after the request with the direction");
+  const auto before = state(session);
+  const SessionResult against = session.addRequest(coordination::test::request(2, 1, 3, 1), 0.0);
+  EXPECT_EQ(against.status, SessionStatus::Rejected) << against.message;
+  EXPECT_NE(against.message.find("no route from"), std::string::npos) << against.message;
+  expectUnchanged(session, before, "rejected request against the direction");
+}
+
+}  // namespace
+}  // namespace rail_planner::session
