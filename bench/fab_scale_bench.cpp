@@ -19,7 +19,8 @@
 //    on a fresh copy each iteration: median / p99 / max (ms). Counters also:
 //    the rolls' mean / max (ms), conflict entries the rolls reported left
 //    (conflicts_after), the validator's violations over all windows, robots
-//    held at 500 s, and robots home / total after rolling on to 2,500 s.
+//    held at 500 s, and robots home / total after rolling on to 2,500 s
+//    (RAIL_PLANNER_BENCH_HOME_S=500 skips that part).
 //
 // Every time here is the calling thread's CPU time (CLOCK_THREAD_CPUTIME_ID),
 // not wall time: the figures were taken on a shared, oversubscribed machine
@@ -27,6 +28,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <chrono>
 #include <filesystem>
 #include <map>
@@ -65,7 +67,13 @@ using common::StationIndex;
 constexpr std::size_t kRobots = 1000;
 constexpr double kHorizon = 60.0;
 constexpr double kEventTime = 500.0;
-constexpr double kHomeTime = 2500.0;
+/// Rolled on to this for robots home: 2,500 s, or RAIL_PLANNER_BENCH_HOME_S
+/// (e.g. 500: no rolling on, for a quicker run of the rest).
+double homeTime() {
+  const char* text = std::getenv("RAIL_PLANNER_BENCH_HOME_S");
+  return text != nullptr ? std::atof(text) : 2500.0;
+}
+const double kHomeTime = homeTime();
 
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
