@@ -3,6 +3,7 @@
 #include "coordination/internal/cascade.hpp"
 
 #include <algorithm>
+#include <optional>
 
 #include "coordination/internal/itinerary_spans.hpp"
 #include "rail_planner/planning/time_window_planner.hpp"
@@ -236,7 +237,18 @@ std::optional<RuleOutcome> Cascade::decideAgainstHigher(const RobotRecord& r, co
                                                         const Work& work, const std::string& why,
                                                         EventContext& cx) {
   const Time t = cx.time();
-  reservation::ReservationTable higher = f_.table;
+  // A scratch copy of the table, kept per thread between calls: assigning
+  // over it reuses its per-station and per-segment vectors, where a fresh
+  // copy allocated and freed tens of thousands of them each call (on fab20k
+  // at 1,000 robots the copy and its allocations were about half a roll's
+  // time, perf). The copy is complete every time: nothing carries over.
+  thread_local std::optional<reservation::ReservationTable> scratch;
+  if (scratch) {
+    *scratch = f_.table;
+  } else {
+    scratch.emplace(f_.table);
+  }
+  reservation::ReservationTable& higher = *scratch;
   const Rank mine = f_.rank(r);
   for (const auto& [id, o] : f_.robots) {
     if (id == r.request.robot || o.fixed() || o.status == RobotStatus::Held) continue;
