@@ -21,6 +21,26 @@ if(TARGET rail_planner_cli)
   rail_planner_cli_test(render "render|--config|${demo}|--out|${CMAKE_CURRENT_BINARY_DIR}/map.svg" 0
     "-DEXPECT_STDOUT=wrote .*map.svg")
 
+  # map generate --kind oht: a one-way OHT fab the loader reads and render draws with arrows.
+  set(oht ${CMAKE_CURRENT_BINARY_DIR}/oht_fab.yaml)
+  rail_planner_cli_test(map_generate_oht "map|generate|--kind|oht|--bays|8|--tools-per-bay|40|--seed|3|--robots|50|--out|${oht}" 0
+    "-DEXPECT_STDOUT=wrote .*oht_fab.yaml: 1064 stations, [0-9]+ segments \\(all one-way\\), 320 tool ports, 8 stockers, 50 robots"
+    "-DOUT_FILE=${oht}" "-DEXPECT_FILE=direction: forward")
+  set_tests_properties(cli.map_generate_oht PROPERTIES FIXTURES_SETUP oht_map)
+  rail_planner_cli_test(map_generate_info "map|info|${oht}" 0
+    "-DEXPECT_STDOUT=^1064 stations, .*8 material stations, 320 workstations, 736 junctions.*fleet: 50 robots.*no warnings")
+  rail_planner_cli_test(map_generate_render "render|--config|${oht}|--out|${CMAKE_CURRENT_BINARY_DIR}/oht_fab.svg" 0
+    "-DOUT_FILE=${CMAKE_CURRENT_BINARY_DIR}/oht_fab.svg" "-DEXPECT_FILE=<g class=\"one-way\">[^<]*<polygon")
+  set_tests_properties(cli.map_generate_info cli.map_generate_render PROPERTIES FIXTURES_REQUIRED oht_map)
+  rail_planner_cli_test(map_generate_bad_bays "map|generate|--kind|oht|--bays|0|--tools-per-bay|4|--out|${out}/bad.yaml" 2
+    "-DEXPECT_STDERR=error: map generate: --bays must be an integer in \\[1, ")
+  rail_planner_cli_test(map_generate_bad_number "map|generate|--kind|oht|--bays|4|--tools-per-bay|4x|--out|${out}/bad.yaml" 2
+    "-DEXPECT_STDERR=error: map generate: --tools-per-bay must be an integer .*got '4x'")
+  rail_planner_cli_test(map_generate_bad_kind "map|generate|--kind|grid|--bays|4|--tools-per-bay|4" 2
+    "-DEXPECT_STDERR=--kind must be oht, got 'grid'.*--out FILE.yaml is required")
+  rail_planner_cli_test(map_generate_too_many_robots "map|generate|--kind|oht|--bays|2|--tools-per-bay|4|--robots|9|--out|${out}/bad.yaml" 2
+    "-DEXPECT_STDERR=--robots must be between 0 and the 8 tool ports, got 9")
+
   # Tests whose output names "SKIPPED:" (run_cli.cmake, REQUIRE absent) are skipped.
   function(rail_planner_cli_skippable name)
     set_tests_properties(cli.${name} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED:")
@@ -60,10 +80,17 @@ if(TARGET rail_planner_cli)
   rail_planner_cli_test(fleet_lane_validates "validate|--config|${lane}|${out}/fleet_lane.json" 0
     "-DEXPECT_STDOUT=fleet_lane.json: conflict-free: 3 robots")
   set_tests_properties(cli.fleet_lane_validates PROPERTIES FIXTURES_REQUIRED fleet_lane)
-  # One-way segments: the config-space solvers refuse them; auto plans the long way round.
+  # One-way segments: every solver plans the long way round (1, 4, 3, 2), validated.
   set(ring ${data}/one_way_ring.yaml)
-  rail_planner_cli_test(fleet_one_way_lacam "fleet|--config|${ring}|--requests|${data}/one_way_ring_requests.yaml|--solver|lacam" 1
-    "-DEXPECT_STDERR=--solver lacam does not honour one-way segments yet")
+  foreach(solver lacam pibt)
+    rail_planner_cli_test(fleet_one_way_${solver} "fleet|--config|${ring}|--requests|${data}/one_way_ring_requests.yaml|--solver|${solver}|--out|${out}/fleet_ring_${solver}.json" 0
+      "-DEXPECT_STDOUT=robot 1 \\(P1\\): 1 -> 2, arrives .*1/1 planned"
+      "-DOUT_FILE=${out}/fleet_ring_${solver}.json")
+    set_tests_properties(cli.fleet_one_way_${solver} PROPERTIES FIXTURES_SETUP fleet_ring_${solver})
+    rail_planner_cli_test(fleet_one_way_${solver}_validates "validate|--config|${ring}|${out}/fleet_ring_${solver}.json" 0
+      "-DEXPECT_STDOUT=fleet_ring_${solver}.json: conflict-free: 1 robots")
+    set_tests_properties(cli.fleet_one_way_${solver}_validates PROPERTIES FIXTURES_REQUIRED fleet_ring_${solver})
+  endforeach()
   rail_planner_cli_test(fleet_one_way_auto "fleet|--config|${ring}|--requests|${data}/one_way_ring_requests.yaml|--out|${out}/fleet_ring.json" 0
     "-DOUT_FILE=${out}/fleet_ring.json")
   set_tests_properties(cli.fleet_one_way_auto PROPERTIES FIXTURES_SETUP fleet_ring)
