@@ -50,7 +50,7 @@ TEST(KnotsTest, AChainIsNoKnotAndTwoCyclesAreTwo) {
 
 /// A ring of `ring` junctions 5 m apart, a 5 m spur off every `spur_every`-th.
 /// Ring station i has index i; the spurs follow.
-track::TrackMap ringWithSpurs(int ring, int spur_every) {
+track::TrackMap ringWithSpurs(int ring, int spur_every, bool one_way_ring = false) {
   track::TrackMap map;
   const double radius = ring * 5.0 / (2.0 * M_PI);
   for (int i = 0; i < ring; ++i) {
@@ -58,7 +58,8 @@ track::TrackMap ringWithSpurs(int ring, int spur_every) {
     map.addStation({i + 1, track::StationKind::Junction, {radius * std::cos(a), radius * std::sin(a)}, ""});
   }
   for (int i = 0; i < ring; ++i) {
-    map.addSegment(static_cast<StationIndex>(i), static_cast<StationIndex>((i + 1) % ring), 5.0);
+    map.addSegment(static_cast<StationIndex>(i), static_cast<StationIndex>((i + 1) % ring), 5.0,
+                   one_way_ring ? track::SegmentDirection::Forward : track::SegmentDirection::Both);
   }
   for (int i = 0; i < ring; i += spur_every) {
     const double a = 2.0 * M_PI * i / ring;
@@ -165,6 +166,23 @@ TEST(JointFallbackTest, ReversedRobotsOnARingAreUntied) {
     knots += report.fallback.knots_found;
   }
   EXPECT_GT(knots, 0u);
+}
+
+TEST(JointFallbackTest, ReversedRobotsOnAOneWayRingAreUntiedDrivingOnlyForward) {
+  // The ring is one-way (spurs two-way): the joint plan may only drive it
+  // forward; the validator reports any step against it (wrong_way). Without
+  // the fallback, robots are left held here (3 to 5 robots).
+  const auto map = ringWithSpurs(16, 4, true);
+  for (std::size_t k = 2; k <= 5; ++k) {
+    std::vector<StationIndex> at;
+    for (std::size_t i = 0; i < k; ++i) at.push_back(static_cast<StationIndex>(1 + i));
+    const std::string where = std::to_string(k) + " robots on a one-way ring";
+    Coordinator c(map, demoKinematics(), withFallback(true));
+    const CoordinationReport report = c.coordinate(reversed(at));
+    expectValid(c, where);
+    expectEveryoneHome(c, where);
+    EXPECT_EQ(report.fallback.knots_untied, report.fallback.knots_found) << where;
+  }
 }
 
 TEST(JointFallbackTest, AKnotAfterAFaultIsUntiedOnceItClears) {

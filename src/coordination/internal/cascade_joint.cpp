@@ -81,15 +81,6 @@ void Cascade::jointFallback(EventContext& cx) {
   FallbackFigures fig;
   fig.runs = 1;
   fig.held_before = held.size();
-  if (map.oneWayCount() > 0) {
-    // The step search does not know directions (yet): it would drive a
-    // one-way segment against its direction.
-    fig.last_status = "one-way track: the config-space solver does not know directions";
-    cx.result.fallback += fig;
-    f_.fallback_totals += fig;
-    return;
-  }
-
   // Where everyone is, and what stands for good.
   std::map<RobotId, Position> where;
   for (const auto& [id, r] : f_.robots) {
