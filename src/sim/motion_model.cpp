@@ -233,12 +233,31 @@ std::optional<std::string> MotionModel::setReservation(const timing::Itinerary& 
     if (!s && length - past <= snap) s = atStation(leg.to);
     if (!s && itinerary.visits.front().station == leg.to) {
       // Planned from the station it is driving into (as the coordinator
-      // positions a robot on a segment): it drives there at v_s first, due
-      // centred there at the first visit's t_in.
+      // positions a robot on a segment): the first window opens when its
+      // front may enter that zone (the robot before it has left), so it
+      // drives up at v_s to touch the zone at the first visit's t_in, is
+      // centred t_e later, and leaves as from a start (its rear out at
+      // t_out); a window shorter than t_e + t_0 is driven through evenly.
       const double to_go = length - past;
+      const timing::Visit& first = itinerary.visits.front();
+      const timing::WindowModel model(kinematics_);
+      auto& knots = route->knots;
+      std::size_t centred = 0;
+      while (centred < knots.size() && knots[centred].second <= kSamePoint_m) ++centred;
+      knots.erase(knots.begin(), knots.begin() + static_cast<std::ptrdiff_t>(centred));
+      std::vector<std::pair<Time, double>> approach;
+      if (to_go > snap) approach.emplace_back(first.t_in - (to_go - snap) / kinematics_.straight_speed_mps, -to_go);
+      approach.emplace_back(first.t_in, -snap);
+      if (itinerary.visits.size() == 1) {
+        approach.emplace_back(first.t_in + model.goalEntry(), 0.0);
+      } else if (first.t_out - first.t_in >= model.goalEntry() + model.startExit()) {
+        approach.emplace_back(first.t_in + model.goalEntry(), 0.0);
+        approach.emplace_back(first.t_out - model.startExit(), 0.0);
+      } else {
+        approach.emplace_back(0.5 * (first.t_in + first.t_out), 0.0);
+      }
+      knots.insert(knots.begin(), approach.begin(), approach.end());
       route->legs.insert(route->legs.begin(), Leg{leg.segment, leg.from, leg.to, -length, 0.0});
-      route->knots.insert(route->knots.begin(),
-                          {itinerary.visits.front().t_in - to_go / kinematics_.straight_speed_mps, -to_go});
       s = -to_go;
     }
   }

@@ -251,24 +251,50 @@ TEST_F(MotionModelTest, OnASegmentItTakesARouteFromTheStationItDrivesInto) {
   MotionModel robot(map, k, 0, 0.0);
   ASSERT_FALSE(robot.setReservation(plan, 0.0));
   robot.advanceTo(7.5);  // 2.5 m past 1 towards 2
-  // Planned from 2 as if it stood there from 9 s (t_0 = 1.5: it leaves at
-  // once): it drives the 2.5 m at v_s first, 1 s behind that plan.
-  const auto from_2 = timed(map, k, 1, {2, 3}, 9.0);
+  // Planned from 2 with the window [9, 12] (another robot may hold 2 until
+  // 9 s), then 3 from 14 s: it drives 1 m at v_s to touch 2's zone at 9 s
+  // (centre h = 1.5 m short of 2), is centred t_e = 1.5 s later, sets off
+  // t_0 = 1.5 s before its rear is due out at 12 s.
+  timing::Itinerary from_2 = timed(map, k, 1, {2, 3}, 9.0);
+  from_2.visits[0] = {2, 9.0, 12.0};
+  from_2.visits[1] = {3, 14.0, common::kInfiniteTime};
   ASSERT_FALSE(robot.setReservation(from_2, 7.5));
   EXPECT_DOUBLE_EQ(robot.state().arc_length_m, -2.5);
   EXPECT_FALSE(robot.state().on_route);
   EXPECT_EQ(robot.state().from, 1u);
   EXPECT_EQ(robot.state().to, 2u);
   EXPECT_DOUBLE_EQ(robot.state().offset_m, 2.5);
-  robot.advanceTo(10.0);
-  EXPECT_NEAR(robot.state().arc_length_m, 0.0, 1e-9);
-  EXPECT_EQ(robot.state().station, 2u);
-  EXPECT_TRUE(robot.state().on_route);
-  robot.advanceTo(12.0);
-  EXPECT_NEAR(robot.state().arc_length_m, 2.0, 1e-9);  // the plan has 3 m
-  EXPECT_EQ(robot.state().from, 2u);
+  const double h = 0.5 * (k.station_zone_m + k.robot_length_m);
+  for (int step = 76; step <= 200; ++step) {
+    const double t = 0.1 * step;
+    robot.advanceTo(t);
+    const double s = robot.state().arc_length_m;
+    // Its body is out of 2's zone before the window, and out of 3's before 14 s.
+    if (t < 9.0 - 1e-9) {
+      EXPECT_LE(s, -h + 1e-9) << t;
+    }
+    if (t < 14.0 - 1e-9) {
+      EXPECT_LE(s, 5.0 - h + 1e-9) << t;
+    }
+    EXPECT_NEAR(robot.lag(), 0.0, 1e-9) << t;  // on time throughout
+  }
   robot.advanceTo(20.0);
   EXPECT_TRUE(robot.state().arrived);
+  MotionModel again(map, k, 0, 0.0);
+  ASSERT_FALSE(again.setReservation(plan, 0.0));
+  again.advanceTo(7.5);
+  ASSERT_FALSE(again.setReservation(from_2, 7.5));
+  again.advanceTo(8.0);
+  EXPECT_NEAR(again.state().arc_length_m, -2.5, 1e-9);  // it waits on the segment first
+  again.advanceTo(9.0);
+  EXPECT_NEAR(again.state().arc_length_m, -h, 1e-9);  // touching the zone at the window
+  EXPECT_FALSE(again.state().on_route);  // its centre is short of the route until it is at 2
+  again.advanceTo(10.5);
+  EXPECT_NEAR(again.state().arc_length_m, 0.0, 1e-9);
+  EXPECT_EQ(again.state().station, 2u);
+  again.advanceTo(12.0);
+  EXPECT_NEAR(again.state().arc_length_m, h, 1e-9);  // its rear leaves 2 at the window's end
+  EXPECT_EQ(again.state().from, 2u);
 }
 
 TEST_F(MotionModelTest, ARouteThatDoesNotPassTheRobotIsRefused) {

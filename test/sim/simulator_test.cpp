@@ -114,6 +114,25 @@ TEST(SimulatorTest, ARobotBrokenDownForGoodIsRoutedAroundAndItsDeliveriesGoToOth
   EXPECT_TRUE(broken);
 }
 
+// Seeds 9, 11 and 12 with the faults and delays above each had a zone
+// episode in the first 150 s: a robot on a segment, re-planned jointly from
+// the station it was driving into, drove up to be centred there at the
+// window's start, its front 1.5 s early in a zone whose previous holder's
+// window ended then (the plans were valid). Now it touches the zone when
+// the window opens.
+TEST(SimulatorTest, ARobotPlannedFromTheStationAheadEntersItsZoneOnlyInItsWindow) {
+  for (const std::uint64_t seed : {9u, 11u, 12u}) {
+    SCOPED_TRACE(seed);
+    SimulatorOptions o = checked(0.1, seed);
+    o.faults.mtbf_s = 1200.0;
+    o.faults.mttr_s = 60.0;
+    o.faults.delays_per_hour = 10.0;
+    const SimResult r = Simulator(demoDay(), o).run();
+    expectSafeAndValid(r);
+    EXPECT_GT(r.metrics.delays, 0u);
+  }
+}
+
 // As `rail_planner simulate --config config/workshop_demo.yaml --rate 10
 // --robots 2 --hours 8 --faults 3600,120 --seed 23` (with 2 s samples).
 TEST(SimulatorTest, EightHoursOnTheDemoWorkshopWithFaultsLoseNothing) {

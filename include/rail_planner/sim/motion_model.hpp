@@ -102,8 +102,11 @@ struct MotionState {
  * may pass a segment twice); a robot at a station, or near one (its centre
  * within h of it) while the new route does not use its segment, is placed at
  * that station. A robot on a segment whose new route starts at the station it
- * is driving into (the coordinator plans a robot from there) drives there at
- * v_s first, due centred there at the first visit's t_in. A reservation whose
+ * is driving into (the coordinator plans a robot from there) drives up at v_s
+ * so that its body touches that zone at the first visit's t_in (when the
+ * window opens: the robot before it may hold the zone until then), is
+ * centred t_e later and leaves as from a start, its rear out at t_out (a
+ * window shorter than t_e + t_0 is driven through evenly). A reservation whose
  * route does not pass where the robot is gets refused, and the robot keeps
  * the one it drives.
  */
