@@ -229,8 +229,16 @@ std::optional<std::string> MotionModel::setReservation(const timing::Itinerary& 
     const double length = leg.s_end_m - leg.s_begin_m;
     s = onSegment(leg.segment, leg.from == segment.a ? past : length - past);
     const double snap = 0.5 * (kinematics_.station_zone_m + kinematics_.robot_length_m);
-    if (!s && past <= snap) s = atStation(leg.from);
-    if (!s && length - past <= snap) s = atStation(leg.to);
+    // Near a station, that station's visit where the plan has it now beats
+    // a pass of this segment far from there (the route's history: a plan
+    // that reverses at the station the robot has just left behind would
+    // send it back over what it drove long ago).
+    const auto nearStation = [&](common::StationIndex station) {
+      const auto c = atStation(station);
+      if (c && (!s || std::abs(*s - expected) > std::abs(*c - expected) + length)) s = c;
+    };
+    if (past <= snap) nearStation(leg.from);
+    if (length - past <= snap) nearStation(leg.to);
     if (!s && itinerary.visits.front().station == leg.to) {
       // Planned from the station it is driving into (as the coordinator
       // positions a robot on a segment): the first window opens when its

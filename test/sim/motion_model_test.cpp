@@ -328,6 +328,27 @@ TEST_F(MotionModelTest, NearAStationANewRouteFromThereIsTaken) {
   EXPECT_DOUBLE_EQ(robot.state().arc_length_m, 0.0);
 }
 
+// The route holds its history: 3 -> 2 -> 1 -> 2, then on to 3 (arc 15 is
+// the second 2). Just past it towards 3, the robot gets a plan that
+// reverses at 2 back to 1: the only pass of segment 2-3 on the new route is
+// the first one (arc 0-5, long ago), and it must not be put back there.
+TEST_F(MotionModelTest, JustPastAStationAPlanThatReversesThereKeepsItThere) {
+  const auto onward = timed(map, k, 1, {3, 2, 1, 2, 3}, 0.0);
+  MotionModel robot(map, k, 3, 0.0);
+  ASSERT_FALSE(robot.setReservation(onward, 0.0));
+  double t = 0.0;
+  while (robot.state().arc_length_m < 15.2 && t < 100.0) {
+    t += 0.01;
+    robot.advanceTo(t);
+  }
+  ASSERT_LT(robot.state().arc_length_m, 15.5);
+  const auto back = timed(map, k, 1, {3, 2, 1, 2, 1}, 0.0);
+  ASSERT_FALSE(robot.setReservation(back, t));
+  EXPECT_NEAR(robot.state().arc_length_m, 15.0, 1e-9);
+  EXPECT_EQ(robot.state().station, 2u);
+  EXPECT_LT(robot.lag(), 5.0);
+}
+
 TEST_F(MotionModelTest, BadArgumentsThrow) {
   MotionOptions noisy;
   noisy.speed_noise = 0.6;

@@ -100,7 +100,8 @@ struct MotionState {
  * A new reservation replaces the old one at the robot's current place: the
  * nearest point of the new route to where the new plan has it then (a route
  * may pass a segment twice); a robot at a station, or near one (its centre
- * within h of it) while the new route does not use its segment, is placed at
+ * within h of it) while the new route does not use its segment, or uses it
+ * only far from where the plan has the robot (its history), is placed at
  * that station. A robot on a segment whose new route starts at the station it
  * is driving into (the coordinator plans a robot from there) drives up at v_s
  * so that its body touches that zone at the first visit's t_in (when the
