@@ -305,11 +305,14 @@ struct FleetSession::Impl {
   template <typename Call>
   SessionResult coordinate(Call&& call) {
     SessionResult result;
-    if (std::isfinite(options.call_deadline_s)) {
+    const bool budgeted = std::isfinite(options.call_deadline_s);
+    internal::Watchdog::Clock::time_point deadline{};
+    if (budgeted) {
       if (!watchdog) watchdog = std::make_unique<internal::Watchdog>(stop);
-      watchdog->arm(internal::Watchdog::Clock::now() +
-                    std::chrono::duration_cast<internal::Watchdog::Clock::duration>(
-                        std::chrono::duration<double>(options.call_deadline_s)));
+      deadline = internal::Watchdog::Clock::now() +
+                 std::chrono::duration_cast<internal::Watchdog::Clock::duration>(
+                     std::chrono::duration<double>(options.call_deadline_s));
+      watchdog->arm(deadline);
     }
     try {
       result.event = call();
@@ -320,6 +323,9 @@ struct FleetSession::Impl {
       result = rejected(error.what());
     }
     const bool fired = watchdog && watchdog->disarm();
+    // Past its budget whether or not the watchdog thread got to run before
+    // the call ended (on a loaded machine it may not): the caller is told.
+    const bool overran = budgeted && internal::Watchdog::Clock::now() >= deadline;
     const bool cut = interrupted.exchange(false);
     stop.store(false);
     if (result.coordinated) {
@@ -327,6 +333,10 @@ struct FleetSession::Impl {
         result.status = SessionStatus::DeadlineExceeded;
         result.message = "the call ran past its budget of " + fmt(options.call_deadline_s) +
                          " s: searches were cut short, robots without a plan wait or hold";
+      } else if (overran) {
+        result.status = SessionStatus::DeadlineExceeded;
+        result.message = "the call ran past its budget of " + fmt(options.call_deadline_s) +
+                         " s (it finished before its searches were cut)";
       } else if (cut) {
         result.status = SessionStatus::Interrupted;
         result.message = "interrupted: searches were cut short, robots without a plan wait or hold";

@@ -462,10 +462,10 @@ TEST(FleetSessionTest, ACallPastItsDeadlineLeavesAValidatorCleanFleet) {
       if (::testing::Test::HasFatalFailure()) return;
     }
   }
-  // The watchdog is a thread: how many calls it catches depends on the
-  // machine; that the fleet stays clean does not.
-  std::cout << "[ deadline ] " << exceeded << " of " << calls << " calls ran past a 1 us budget\n";
-  EXPECT_GT(exceeded, 0);
+  // Every call takes longer than 1 us, so each reports its budget overrun
+  // (whether the watchdog thread cut its searches depends on the machine);
+  // that the fleet stays clean does not depend on either.
+  EXPECT_EQ(exceeded, calls);
 }
 
 TEST(FleetSessionTest, EventsGoThroughAndReportWhatChanged) {
