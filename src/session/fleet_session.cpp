@@ -116,19 +116,19 @@ std::vector<int> components(const track::TrackMap& map) {
   // Pass 2: against the driving direction, latest finished first.
   std::vector<int> label(n, -1);
   int next_label = 0;
-  std::vector<StationIndex> todo;
+  std::vector<StationIndex> frontier;
   for (auto it = finished.rbegin(); it != finished.rend(); ++it) {
     if (label[*it] >= 0) continue;
     label[*it] = next_label;
-    todo.push_back(*it);
-    while (!todo.empty()) {
-      const StationIndex at = todo.back();
-      todo.pop_back();
+    frontier.push_back(*it);
+    while (!frontier.empty()) {
+      const StationIndex at = frontier.back();
+      frontier.pop_back();
       for (const track::Adjacent& a : map.neighbours(at)) {
         // a.station may drive to `at` when the segment allows the way a.station → at.
         if (label[a.station] >= 0 || !map.segment(a.segment).allowsFrom(a.station)) continue;
         label[a.station] = next_label;
-        todo.push_back(a.station);
+        frontier.push_back(a.station);
       }
     }
     ++next_label;
