@@ -55,6 +55,7 @@ bool isSet(const track::SessionSettings& settings, const std::string& key) {
   if (key == "ahead_tolerance_s") return settings.ahead_tolerance_s.has_value();
   if (key == "call_deadline_s") return settings.call_deadline_s.has_value();
   if (key == "planner_time_limit_s") return settings.planner_time_limit_s.has_value();
+  if (key == "initial_improve_s") return settings.initial_improve_s.has_value();
   return false;
 }
 
@@ -89,6 +90,7 @@ SessionOptions applySettings(const track::SessionSettings& settings, SessionOpti
   if (settings.ahead_tolerance_s) o.ahead_tolerance_s = *settings.ahead_tolerance_s;
   if (settings.call_deadline_s) o.call_deadline_s = *settings.call_deadline_s;
   if (settings.planner_time_limit_s) o.planner_time_limit_s = *settings.planner_time_limit_s;
+  if (settings.initial_improve_s) o.initial_improve_s = *settings.initial_improve_s;
   return o;
 }
 

@@ -82,7 +82,7 @@ SessionSettings readSession(Reader& reader, const Fields& top) {
   const std::optional<Fields> fields =
       reader.fields(entry->value, entry->key_mark, "session", {},
                     {"horizon_s", "roll_period_s", "late_tolerance_s", "ahead_tolerance_s",
-                     "call_deadline_s", "planner_time_limit_s"});
+                     "call_deadline_s", "planner_time_limit_s", "initial_improve_s"});
   if (!fields) return settings;
   const auto positive = [&](const char* key, std::optional<double>& out) {
     const std::optional<double> value = reader.number(*fields, key);
@@ -101,6 +101,16 @@ SessionSettings readSession(Reader& reader, const Fields& top) {
   positive("ahead_tolerance_s", settings.ahead_tolerance_s);
   positive("call_deadline_s", settings.call_deadline_s);
   positive("planner_time_limit_s", settings.planner_time_limit_s);
+  // An improvement budget may be 0 (none): >= 0, unlike the others.
+  if (const std::optional<double> value = reader.number(*fields, "initial_improve_s")) {
+    if (*value < 0.0) {
+      reader.report(fields->pathOf("initial_improve_s"), fields->markOf("initial_improve_s"),
+                    "must be >= 0, got " + describeLength(*value));
+    } else {
+      settings.initial_improve_s = *value;
+      settings.line_of["initial_improve_s"] = lineOf(fields->markOf("initial_improve_s"));
+    }
+  }
   if (settings.horizon_s && settings.roll_period_s && *settings.roll_period_s >= *settings.horizon_s) {
     reader.report(fields->pathOf("roll_period_s"), fields->markOf("roll_period_s"),
                   "must be below horizon_s (" + describeLength(*settings.horizon_s) +

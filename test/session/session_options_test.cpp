@@ -50,6 +50,7 @@ TEST(SessionOptionsTest, EverySettingOfTheFileIsMapped) {
   settings.ahead_tolerance_s = 4.0;
   settings.call_deadline_s = 0.2;
   settings.planner_time_limit_s = 0.05;
+  settings.initial_improve_s = 0.5;
   SessionOptions defaults;
   defaults.bound_replanning_by_delay_waiting = false;
   defaults.planner_max_expansions = 5000;
@@ -60,6 +61,7 @@ TEST(SessionOptionsTest, EverySettingOfTheFileIsMapped) {
   EXPECT_EQ(o.ahead_tolerance_s, 4.0);
   EXPECT_EQ(o.call_deadline_s, 0.2);
   EXPECT_EQ(o.planner_time_limit_s, 0.05);
+  EXPECT_EQ(o.initial_improve_s, 0.5);
   EXPECT_FALSE(o.bound_replanning_by_delay_waiting);  // not in the file: the default stays
   EXPECT_EQ(o.planner_max_expansions, 5000u);
   const auto c = o.coordinatorOptions();

@@ -46,6 +46,7 @@ TEST(WorkshopSessionTest, ReadsEveryKeyWithItsLine) {
   ahead_tolerance_s: 4.25
   call_deadline_s: 0.2
   planner_time_limit_s: 0.05
+  initial_improve_s: 0
 )").session;
   EXPECT_EQ(s.horizon_s, 60.0);
   EXPECT_EQ(s.roll_period_s, 25.5);
@@ -53,8 +54,10 @@ TEST(WorkshopSessionTest, ReadsEveryKeyWithItsLine) {
   EXPECT_EQ(s.ahead_tolerance_s, 4.25);
   EXPECT_EQ(s.call_deadline_s, 0.2);
   EXPECT_EQ(s.planner_time_limit_s, 0.05);
+  EXPECT_EQ(s.initial_improve_s, 0.0);  // 0 is a budget (none), not an error
   EXPECT_EQ(s.line_of.at("horizon_s"), 7);
   EXPECT_EQ(s.line_of.at("planner_time_limit_s"), 12);
+  EXPECT_EQ(s.line_of.at("initial_improve_s"), 13);
 }
 
 TEST(WorkshopSessionTest, SomeKeysLeaveTheOthersUnset) {
@@ -73,6 +76,7 @@ TEST(WorkshopSessionTest, EveryBadValueIsAProblemWithFileKeyAndLine) {
   ahead_tolerance_s: "2"
   call_deadline_s: .inf
   planner_time_limit_s: [1]
+  initial_improve_s: -1
 )");
   expectProblem(error, kFile, "session.horizon_s", 7, "must be > 0, got -5");
   expectProblem(error, kFile, "session.roll_period_s", 8, "must be > 0, got 0");
@@ -80,7 +84,8 @@ TEST(WorkshopSessionTest, EveryBadValueIsAProblemWithFileKeyAndLine) {
   expectProblem(error, kFile, "session.ahead_tolerance_s", 10, "expected a number, got \"2\"");
   expectProblem(error, kFile, "session.call_deadline_s", 11, "expected a finite number");
   expectProblem(error, kFile, "session.planner_time_limit_s", 12, "expected a number, got a list");
-  EXPECT_EQ(error.problems().size(), 6u);
+  expectProblem(error, kFile, "session.initial_improve_s", 13, "must be >= 0, got -1");
+  EXPECT_EQ(error.problems().size(), 7u);
 }
 
 TEST(WorkshopSessionTest, UnknownAndDuplicateKeysAreProblems) {
@@ -91,7 +96,7 @@ TEST(WorkshopSessionTest, UnknownAndDuplicateKeysAreProblems) {
 )");
   expectProblem(error, kFile, "session.horizon", 7,
                 "unknown key (expected optional horizon_s, roll_period_s, late_tolerance_s, "
-                "ahead_tolerance_s, call_deadline_s, planner_time_limit_s)");
+                "ahead_tolerance_s, call_deadline_s, planner_time_limit_s, initial_improve_s)");
   expectProblem(error, kFile, "session.late_tolerance_s", 9, "duplicate key (first on line 8)");
   EXPECT_EQ(error.problems().size(), 2u);
 }

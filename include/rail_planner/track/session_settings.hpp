@@ -10,7 +10,7 @@ namespace rail_planner::track {
  * The optional `session:` section of a workshop file: how a fleet session
  * runs the coordinator on this workshop. Plain values as the file gives them
  * (nullopt: not in the file, the session's default applies). The loader
- * checks each value (a finite number > 0; roll_period_s below horizon_s when
+ * checks each value (a finite number > 0, initial_improve_s >= 0; roll_period_s below horizon_s when
  * both are given); the session module turns them into its options and checks
  * them again with the defaults and command-line values they meet there.
  *
@@ -29,6 +29,9 @@ struct SessionSettings {
   std::optional<double> call_deadline_s;
   /// Wall-clock limit of one planner search, seconds > 0.
   std::optional<double> planner_time_limit_s;
+  /// Seconds the anytime improver spends on the session's first plan (>= 0;
+  /// 0 = the coordinator's plan as it is, the session's default).
+  std::optional<double> initial_improve_s;
   /// The 1-based line of each key the file gives ("horizon_s" -> 12), so that
   /// later checks can point at it.
   std::map<std::string, int> line_of;
