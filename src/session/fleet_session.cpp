@@ -20,6 +20,7 @@
 #include "rail_planner/localization/rail_localizer.hpp"
 #include "rail_planner/localization/track_snapper.hpp"
 #include "rail_planner/timing/window_model.hpp"
+#include "rail_planner/track/connectivity.hpp"
 #include "rail_planner/validation/validator.hpp"
 #include "session/internal/watchdog.hpp"
 
@@ -84,79 +85,6 @@ const SessionOptions& checked(const SessionOptions& options) {
   return options;
 }
 
-/// Strongly connected component of every station, driving one-way segments only
-/// their way (Kosaraju, iterative): two stations with the same label reach each
-/// other. On a two-way map these are the connected components.
-std::vector<int> components(const track::TrackMap& map) {
-  const std::size_t n = map.stationCount();
-  // Pass 1: stations in the order their forward depth-first search finishes.
-  std::vector<StationIndex> finished;
-  finished.reserve(n);
-  std::vector<char> seen(n, 0);
-  std::vector<std::pair<StationIndex, std::size_t>> stack;  // station, next neighbour to try
-  for (StationIndex root = 0; root < n; ++root) {
-    if (seen[root]) continue;
-    seen[root] = 1;
-    stack.push_back({root, 0});
-    while (!stack.empty()) {
-      auto& [at, next] = stack.back();
-      const auto& neighbours = map.neighbours(at);
-      if (next == neighbours.size()) {
-        finished.push_back(at);
-        stack.pop_back();
-        continue;
-      }
-      const track::Adjacent& a = neighbours[next++];
-      if (a.drivable && !seen[a.station]) {
-        seen[a.station] = 1;
-        stack.push_back({a.station, 0});
-      }
-    }
-  }
-  // Pass 2: against the driving direction, latest finished first.
-  std::vector<int> label(n, -1);
-  int next_label = 0;
-  std::vector<StationIndex> frontier;
-  for (auto it = finished.rbegin(); it != finished.rend(); ++it) {
-    if (label[*it] >= 0) continue;
-    label[*it] = next_label;
-    frontier.push_back(*it);
-    while (!frontier.empty()) {
-      const StationIndex at = frontier.back();
-      frontier.pop_back();
-      for (const track::Adjacent& a : map.neighbours(at)) {
-        // a.station may drive to `at` when the segment allows the way a.station → at.
-        if (label[a.station] >= 0 || !map.segment(a.segment).allowsFrom(a.station)) continue;
-        label[a.station] = next_label;
-        frontier.push_back(a.station);
-      }
-    }
-    ++next_label;
-  }
-  return label;
-}
-
-/// Whether `to` can be reached from `from` driving one-way segments only their way.
-bool reachable(const track::TrackMap& map, const std::vector<int>& component, StationIndex from,
-               StationIndex to) {
-  if (component[from] == component[to]) return true;
-  if (map.oneWayCount() == 0) return false;  // two-way: the components are the whole answer
-  std::vector<char> seen(map.stationCount(), 0);
-  std::vector<StationIndex> stack{from};
-  seen[from] = 1;
-  while (!stack.empty()) {
-    const StationIndex at = stack.back();
-    stack.pop_back();
-    for (const track::Adjacent& a : map.neighbours(at)) {
-      if (!a.drivable || seen[a.station]) continue;
-      if (a.station == to) return true;
-      seen[a.station] = 1;
-      stack.push_back(a.station);
-    }
-  }
-  return false;
-}
-
 bool sameKinematics(const track::Kinematics& a, const track::Kinematics& b) {
   return a.straight_speed_mps == b.straight_speed_mps && a.turn_speed_mps == b.turn_speed_mps &&
          a.station_zone_m == b.station_zone_m && a.robot_length_m == b.robot_length_m &&
@@ -181,7 +109,7 @@ struct FleetSession::Impl {
         model(config.kinematics),
         coordinator(config.track, config.kinematics, withFlag(options, &stop)),
         monitor(config.track, config.kinematics, options.late_tolerance_s, options.ahead_tolerance_s),
-        component(components(config.track)),
+        component(track::drivingComponents(config.track)),
         config_label(config.source_file.empty() ? config.name : config.source_file) {
     coordinator.adopt({}, 0.0);
   }
@@ -669,7 +597,7 @@ SessionResult FleetSession::addRequest(const planning::Request& request, Time no
   if (request.priority < 1) return rejected(who + ": priority must be >= 1, got " + std::to_string(request.priority));
   if (!std::isfinite(request.release_time)) return rejected(who + ": release must be finite");
   if (const auto bad = s.checkEvent(request.robot, now, false)) return *bad;
-  if (!reachable(s.config.track, s.component, request.start, request.goal)) {
+  if (!track::reachableDriving(s.config.track, s.component, request.start, request.goal)) {
     return rejected("no route from " + s.stationText(request.start) + " to " + s.stationText(request.goal));
   }
   // The coordinator's refusals, checked here because it would record the
