@@ -10,8 +10,11 @@
 //
 //   plan_improver_bench [--data DIR] [--budgets 0,1,5] [--seed N] [--only NAME] [--size N]
 //                       [--order robot_id|longest_first|blocking]
-//                       [--iterations N] [--verbose]
+//                       [--iterations N] [--order-moves 0|1] [--verbose]
 //
+// --order-moves 0|1 turns the improver's priority-order moves off or on for
+// every instance (default: MapfOptions' off for MAPF, ImproverOptions' on for
+// the rail model).
 // --verbose adds the neighbourhood kinds' kept / tried counts and final weights.
 // --iterations N stops each improvement after N neighbourhoods (the budget
 // still bounds it: compare variants by work done, not by a loaded clock);
@@ -73,7 +76,7 @@ const RailInstance kRailInstances[] = {
 // One rail fleet run: first plan (FleetPlanner defaults, Held starts, robot
 // id order within a priority), then the improver for `budget` seconds.
 void runRail(const RailInstance& instance, const std::string& path, double budget, std::uint64_t seed,
-             bool verbose) {
+             std::size_t iterations, int order_moves, bool verbose) {
   const std::clock_t cpu_started = std::clock();
   const auto started = Clock::now();
   const track::MovingAiMap grid = track::loadMovingAiMap(path, 1.0);
@@ -102,6 +105,10 @@ void runRail(const RailInstance& instance, const std::string& path, double budge
   planning::ImproverOptions improver_options;
   improver_options.time_limit_s = budget;
   improver_options.seed = seed;
+  improver_options.max_iterations = iterations;
+  if (order_moves >= 0) {
+    improver_options.kinds[static_cast<std::size_t>(planning::NeighbourhoodKind::PriorityOrder)] = order_moves == 1;
+  }
   planning::ImprovementStats stats;
   stats.first_cost = stats.final_cost = plan.sum_of_arrivals;
   stats.first_failures = stats.final_failures = plan.failures;
@@ -120,7 +127,14 @@ void runRail(const RailInstance& instance, const std::string& path, double budge
               stats.first_cost / solo, first_s, stats.final_cost / solo, wall, cpu, stats.improvements,
               stats.improvements > 0 ? first_s + stats.last_improvement_s : 0.0, stats.first_failures,
               stats.final_failures, report.ok() ? "ok" : report.summary().c_str());
-  if (verbose) std::printf("  %s\n", stats.summary().c_str());
+  if (verbose) {
+    std::printf("  %s:", stats.summary().c_str());
+    for (std::size_t k = 0; k < planning::kNeighbourhoodKindCount; ++k) {
+      std::printf(" %s %zu/%zu", planning::toString(static_cast<planning::NeighbourhoodKind>(k)), stats.improved[k],
+                  stats.tried[k]);
+    }
+    std::printf("\n");
+  }
   std::fflush(stdout);
 }
 
@@ -139,6 +153,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   std::string only;
   bool verbose = false;
+  int order_moves = -1;  // -1: each model's default (MAPF off, rail on)
   std::size_t size = 8;
   std::size_t iterations = 0;
   planning::OrderRule order = planning::MapfOptions{}.order_rule;
@@ -164,6 +179,8 @@ int main(int argc, char** argv) {
         return 1;
       }
       order = *parsed;
+    } else if (flag == "--order-moves") {
+      order_moves = std::stoi(argv[i + 1]) != 0 ? 1 : 0;
     } else if (flag == "--iterations") {
       iterations = std::stoul(argv[i + 1]);
     } else if (flag == "--size") {
@@ -195,6 +212,7 @@ int main(int argc, char** argv) {
       options.seed = seed;
       options.neighbourhood_size = size;
       options.improve_iterations = iterations;
+      if (order_moves >= 0) options.order_moves = order_moves == 1;
       options.order_rule = order;
       const planning::MapfResult result = planning::solveMapf(map, agents, options);
       const double wall = std::chrono::duration<double>(Clock::now() - started).count();
@@ -230,7 +248,7 @@ int main(int argc, char** argv) {
       std::printf("%-20s skipped: %s is absent\n", instance.name, path.c_str());
       continue;
     }
-    for (const double budget : budgets) runRail(instance, path, budget, seed, verbose);
+    for (const double budget : budgets) runRail(instance, path, budget, seed, iterations, order_moves, verbose);
   }
   return 0;
 }

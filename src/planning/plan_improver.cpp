@@ -21,6 +21,7 @@ const char* toString(NeighbourhoodKind kind) {
     case NeighbourhoodKind::DelayedPath: return "delayed_path";
     case NeighbourhoodKind::Intersection: return "intersection";
     case NeighbourhoodKind::Random: return "random";
+    case NeighbourhoodKind::PriorityOrder: return "priority_order";
   }
   return "unknown";
 }
@@ -45,6 +46,9 @@ using Clock = std::chrono::steady_clock;
 // Costs below this are equal (sums of arrivals in seconds).
 constexpr double kCostEpsilon = 1e-7;
 
+// Empty neighbourhoods drawn in a row after which the search ends.
+constexpr std::size_t kEmptyDrawsToStop = 64;
+
 // One improve() call: the plan, the solo routes, the ALNS state.
 class Search {
  public:
@@ -66,25 +70,44 @@ class Search {
     for (common::StationIndex s = 0; s < map.stationCount(); ++s) {
       if (map.neighbours(s).size() >= 3) junctions_.push_back(s);
     }
-    weights_.fill(1.0);
+    for (std::size_t k = 0; k < kNeighbourhoodKindCount; ++k) weights_[k] = options.kinds[k] ? 1.0 : 0.0;
     if (junctions_.empty()) weights_[static_cast<std::size_t>(NeighbourhoodKind::Intersection)] = 0.0;
+    // The priority order the plan was made in (the fleet planner's ranks;
+    // ties, as after a restart that left ranks equal, by request order).
+    order_.resize(requests.size());
+    std::iota(order_.begin(), order_.end(), 0);
+    std::stable_sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) {
+      return plan.robots[a].rank < plan.robots[b].rank;
+    });
+    rank_of_.resize(requests.size());
+    for (std::size_t r = 0; r < order_.size(); ++r) rank_of_[order_[r]] = r;
   }
 
   void run(ImprovementStats& stats) {
     stats_ = &stats;
     if (requests_.empty() || !planSolo()) return finish();
+    if (std::accumulate(weights_.begin(), weights_.end(), 0.0) <= 0.0) return finish();  // nothing to draw
     std::vector<std::size_t> neighbourhood;
+    std::size_t empty_draws = 0;
     while (!stopped()) {
       if (plan_.failures == 0 && totalDelay() <= kCostEpsilon) break;  // every robot on its solo time
       if (wholeFleetExhausted()) break;
       const NeighbourhoodKind kind = drawKind();
       neighbourhood.clear();
       collect(kind, neighbourhood);
-      if (neighbourhood.empty()) continue;
+      if (neighbourhood.empty()) {
+        // Only an order move comes back empty (no delayed robot it can
+        // raise); when that is all that is left to draw, stop.
+        if (++empty_draws > kEmptyDrawsToStop) break;
+        continue;
+      }
+      empty_draws = 0;
       const std::size_t k = static_cast<std::size_t>(kind);
       ++stats.tried[k];
       ++stats.iterations;
-      const double gain = replan(neighbourhood);
+      // (With the whole fleet as the neighbourhood every kind is a restart.)
+      const bool order_move = kind == NeighbourhoodKind::PriorityOrder && size_ < requests_.size();
+      const double gain = replan(neighbourhood, order_move);
       if (gain > 0.0) {
         ++stats.improved[k];
         ++stats.improvements;
@@ -214,6 +237,10 @@ class Search {
       return;
     }
     in_neighbourhood_.assign(requests_.size(), 0);
+    if (kind == NeighbourhoodKind::PriorityOrder) {
+      collectOrderMove(out);
+      return;  // an empty one (no delayed robot) is skipped
+    }
     if (kind == NeighbourhoodKind::DelayedPath) collectDelayed(out);
     if (kind == NeighbourhoodKind::Intersection) collectIntersection(out);
     // Random, and the top-up of a neighbourhood with fewer than two robots.
@@ -263,6 +290,104 @@ class Search {
         if (out.size() >= size_) break;
       }
     }
+  }
+
+  // A priority-order move: a delayed robot (drawn by its delay; a robot
+  // without a route weighs as much as the plan's makespan) moves to
+  // just before a robot ranked above it that holds a station of its solo
+  // route while it would be there (drawn at random; without one, the robot
+  // ranked just above it); the neighbourhood is the new order from that rank
+  // on, capped at order_suffix robots. replan() keeps its order.
+  void collectOrderMove(std::vector<std::size_t>& out) {
+    std::vector<std::size_t> delayed;
+    std::vector<double> weight;
+    double total = 0.0;
+    const double failed_weight = std::max(1.0, plan_.makespan);
+    for (std::size_t i = 0; i < requests_.size(); ++i) {
+      if (delay_[i] > kCostEpsilon && !solo_[i].empty() && rank_of_[i] > 0) {
+        delayed.push_back(i);
+        weight.push_back(std::isfinite(delay_[i]) ? delay_[i] : failed_weight);
+        total += weight.back();
+      }
+    }
+    if (delayed.empty()) return;
+    double pick = std::uniform_real_distribution<double>(0.0, total)(random_);
+    std::size_t moved = delayed.back();
+    for (std::size_t k = 0; k < delayed.size(); ++k) {
+      if (pick < weight[k]) {
+        moved = delayed[k];
+        break;
+      }
+      pick -= weight[k];
+    }
+    const std::size_t from = rank_of_[moved];
+    const double delay = std::isfinite(delay_[moved]) ? delay_[moved] : failed_weight;
+    std::vector<std::size_t> above;  // ranked above `moved`, in its way
+    std::vector<std::uint8_t> seen(requests_.size(), 0);
+    for (const timing::Visit& visit : solo_[moved].visits) {
+      const Time until = std::isfinite(visit.t_out) ? visit.t_out + delay : kInfiniteTime;
+      for (const reservation::StationHold& hold : table_.stationHolds(visit.station)) {
+        if (hold.t_in > until) break;
+        if (hold.t_out < visit.t_in || hold.kind == reservation::HoldKind::Closure) continue;
+        const auto found = index_of_robot_.find(hold.robot);
+        if (found == index_of_robot_.end() || found->second == moved || seen[found->second] != 0) continue;
+        seen[found->second] = 1;
+        if (rank_of_[found->second] < from) above.push_back(found->second);
+      }
+    }
+    std::size_t to =
+        above.empty() ? from - 1
+                      : rank_of_[above[std::uniform_int_distribution<std::size_t>(0, above.size() - 1)(random_)]];
+    if (!convoyMove(moved, from, to)) {
+      pending_order_ = order_;
+      pending_order_.erase(pending_order_.begin() + static_cast<std::ptrdiff_t>(from));
+      pending_order_.insert(pending_order_.begin() + static_cast<std::ptrdiff_t>(to), moved);
+    }
+    const std::size_t cap = options_.order_suffix;
+    for (std::size_t r = to; r < pending_order_.size() && out.size() < cap; ++r) out.push_back(pending_order_[r]);
+  }
+
+  // The group version of an order move: the robots whose solo routes drive
+  // some track of `moved`'s solo route the same way and none of it the
+  // other way (its convoy) move, with it and in their order, above the
+  // highest-ranked robot that drives part of it the other way. False (and
+  // nothing set) when no robot ranked above `moved` drives against it.
+  bool convoyMove(std::size_t moved, std::size_t from, std::size_t& to) {
+    const std::uint64_t n = planner_.configuration().map().stationCount();
+    const auto key = [n](common::StationIndex u, common::StationIndex v) {
+      return static_cast<std::uint64_t>(u) * n + v;
+    };
+    std::unordered_set<std::uint64_t> forward;
+    const auto& route = solo_[moved].visits;
+    for (std::size_t v = 0; v + 1 < route.size(); ++v) forward.insert(key(route[v].station, route[v + 1].station));
+    std::vector<std::uint8_t> convoy(requests_.size(), 0);
+    convoy[moved] = 1;
+    std::size_t first_against = requests_.size();
+    for (std::size_t j = 0; j < requests_.size(); ++j) {
+      if (j == moved || solo_[j].empty()) continue;
+      bool same = false;
+      bool against = false;
+      const auto& visits = solo_[j].visits;
+      for (std::size_t v = 0; v + 1 < visits.size(); ++v) {
+        same = same || forward.count(key(visits[v].station, visits[v + 1].station)) != 0;
+        against = against || forward.count(key(visits[v + 1].station, visits[v].station)) != 0;
+      }
+      if (against) {
+        first_against = std::min(first_against, rank_of_[j]);
+      } else if (same) {
+        convoy[j] = 1;
+      }
+    }
+    if (first_against >= from) return false;
+    to = first_against;
+    pending_order_.assign(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(to));
+    for (std::size_t r = to; r < order_.size(); ++r) {
+      if (convoy[order_[r]] != 0) pending_order_.push_back(order_[r]);
+    }
+    for (std::size_t r = to; r < order_.size(); ++r) {
+      if (convoy[order_[r]] == 0) pending_order_.push_back(order_[r]);
+    }
+    return true;
   }
 
   // A place where routes meet at some time: a station where a delayed robot
@@ -348,7 +473,7 @@ class Search {
 
   // Re-plans a neighbourhood in a random order; keeps it when the cost falls.
   // Returns the cost removed (0 when the old routes were put back).
-  double replan(std::vector<std::size_t>& neighbourhood) {
+  double replan(std::vector<std::size_t>& neighbourhood, bool order_move) {
     std::vector<std::pair<std::size_t, RobotPlan>> old;
     old.reserve(neighbourhood.size());
     std::size_t old_failures = 0;
@@ -362,9 +487,9 @@ class Search {
       }
       table_.release(requests_[i].robot);
     }
-    if (neighbourhood.size() == requests_.size()) {
+    if (neighbourhood.size() == requests_.size() && !order_move) {
       tried_orders_.insert(hashOrder(neighbourhood));  // planned in the order collect() gave
-    } else {
+    } else if (!order_move) {
       std::shuffle(neighbourhood.begin(), neighbourhood.end(), random_);
     }
     // Without failures to mend, the new routes must beat the old cost: each
@@ -403,9 +528,26 @@ class Search {
       return 0.0;
     }
     for (const std::size_t i : neighbourhood) updateDelay(i);
+    adoptOrder(neighbourhood, order_move);
     recountFigures(plan_);
     const double per_failure = plan_.succeeded > 0 ? plan_.sum_of_arrivals / plan_.succeeded : 1.0;
     return std::max(0.0, old_cost - new_cost) + static_cast<double>(old_failures) * per_failure;
+  }
+
+  // The priority order after a kept neighbourhood: a kept order move's new
+  // order; otherwise the neighbourhood's ranks, given out again in the order
+  // it was re-planned in.
+  void adoptOrder(const std::vector<std::size_t>& neighbourhood, bool order_move) {
+    if (order_move) {
+      order_.swap(pending_order_);
+    } else {
+      std::vector<std::size_t> ranks;
+      ranks.reserve(neighbourhood.size());
+      for (const std::size_t i : neighbourhood) ranks.push_back(rank_of_[i]);
+      std::sort(ranks.begin(), ranks.end());
+      for (std::size_t k = 0; k < neighbourhood.size(); ++k) order_[ranks[k]] = neighbourhood[k];
+    }
+    for (std::size_t r = 0; r < order_.size(); ++r) rank_of_[order_[r]] = r;
   }
 
   static std::uint64_t hashOrder(const std::vector<std::size_t>& order) {
@@ -436,6 +578,9 @@ class Search {
   std::unordered_set<std::size_t> tabu_;
   std::unordered_set<std::uint64_t> tried_orders_;
   std::vector<std::size_t> whole_order_;  // the order of the last whole-fleet neighbourhood
+  std::vector<std::size_t> order_;          // the priority order: robot indices, highest first
+  std::vector<std::size_t> rank_of_;        // inverse of order_
+  std::vector<std::size_t> pending_order_;  // an order move's order, adopted when it is kept
 };
 
 }  // namespace
@@ -462,6 +607,12 @@ ImprovementStats PlanImprover::improve(const std::vector<Request>& requests, Fle
   }
   if (options.neighbourhood_size == 0) {
     throw std::invalid_argument("[PlanImprover::improve] neighbourhood_size must be >= 1");
+  }
+  if (std::none_of(options.kinds.begin(), options.kinds.end(), [](bool on) { return on; })) {
+    throw std::invalid_argument("[PlanImprover::improve] no neighbourhood kind to draw");
+  }
+  if (options.order_suffix < 2) {
+    throw std::invalid_argument("[PlanImprover::improve] order_suffix must be >= 2");
   }
   if (!(options.reaction > 0.0 && options.reaction <= 1.0)) {
     throw std::invalid_argument("[PlanImprover::improve] reaction must be in (0, 1]");

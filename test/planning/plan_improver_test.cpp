@@ -370,6 +370,7 @@ TEST(PlanImproverTest, NamesAndSummary) {
   EXPECT_STREQ(toString(NeighbourhoodKind::DelayedPath), "delayed_path");
   EXPECT_STREQ(toString(NeighbourhoodKind::Intersection), "intersection");
   EXPECT_STREQ(toString(NeighbourhoodKind::Random), "random");
+  EXPECT_STREQ(toString(NeighbourhoodKind::PriorityOrder), "priority_order");
   ImprovementStats stats;
   stats.first_cost = 200.0;
   stats.final_cost = 190.0;
@@ -399,6 +400,12 @@ TEST(PlanImproverTest, RejectsAPlanForOtherRequests) {
   EXPECT_THROW(improver.improve(requests, plan, bad), std::invalid_argument);
   bad = ImproverOptions{};
   bad.reaction = 0.0;
+  EXPECT_THROW(improver.improve(requests, plan, bad), std::invalid_argument);
+  bad = ImproverOptions{};
+  bad.order_suffix = 1;
+  EXPECT_THROW(improver.improve(requests, plan, bad), std::invalid_argument);
+  bad = ImproverOptions{};
+  bad.kinds.fill(false);
   EXPECT_THROW(improver.improve(requests, plan, bad), std::invalid_argument);
 }
 
@@ -549,6 +556,250 @@ TEST(PlanImproverTest, SolveMapfWithImprovesAConfigurationSpacePlan) {
     expectConflictFree(instance.map.track, mapfKinematics(), improved.itineraries, {},
                        validation::ValidatorOptions::mapf());
   }
+}
+
+// Only priority-order moves (the neighbourhood: the new order from the moved
+// robot's new rank on), on rail tracks with single lanes (sparse lattices,
+// one robot per segment) and wider ones: every plan validator-clean with the
+// planner's timing, never costlier, releases and deadlines kept, the
+// reservations equal to the itineraries, the same plan for the same seed;
+// and the move pays on some of them.
+TEST(PlanImproverTest, PriorityOrderMovesOnRailTracksAreValidAndDeterministic) {
+  std::size_t tried = 0;
+  std::size_t kept = 0;
+  for (std::uint32_t seed = 1; seed <= 8; ++seed) {
+    for (const int max_per_segment : {1, 4}) {
+      const auto kinematics = test::railKinematics(max_per_segment);
+      const auto map = rail_planner::test::randomLatticeTrack(seed + 40, 6, 8, seed % 2 == 0 ? 0.1 : 0.4);
+      const TimeWindowPlanner::Configuration config(map, kinematics);
+      std::mt19937 random(seed * 7 + static_cast<std::uint32_t>(max_per_segment));
+      const std::size_t count = 8 + seed % 6;
+      // Goals apart from every start: each robot has a trip.
+      const auto stations = test::distinctStations(random, 2 * count, map.stationCount());
+      const std::vector<StationIndex> starts(stations.begin(), stations.begin() + static_cast<std::ptrdiff_t>(count));
+      const std::vector<StationIndex> goals(stations.begin() + static_cast<std::ptrdiff_t>(count), stations.end());
+      std::uniform_real_distribution<double> release(0.0, 8.0);
+      std::vector<Request> requests;
+      for (std::size_t i = 0; i < count; ++i) {
+        Request request;
+        request.robot = static_cast<common::RobotId>(10 + i);
+        request.priority = 1 + static_cast<int>(i % 2);
+        request.start = starts[i];
+        request.goal = goals[i];
+        request.release_time = release(random);
+        if (i % 3 == 0) request.deadline = request.release_time + 300.0;
+        requests.push_back(request);
+      }
+      const auto run = [&]() {
+        FleetPlanner planner(config);
+        FleetOptions fleet_options;
+        fleet_options.unplanned_starts = seed % 3 == 0 ? UnplannedStarts::Lazy : UnplannedStarts::Held;
+        FleetPlan plan = planner.plan(requests, fleet_options);
+        ImproverOptions options;
+        options.time_limit_s = 60.0;
+        options.max_iterations = 40;
+        options.seed = seed;
+        options.neighbourhood_size = 4;  // below the fleet: real order moves, not restarts
+        options.kinds.fill(false);
+        options.kinds[static_cast<std::size_t>(NeighbourhoodKind::PriorityOrder)] = true;
+        const ImprovementStats stats = PlanImprover(planner.planner()).improve(requests, plan, options);
+        return std::make_pair(plan, stats);
+      };
+      const auto [plan, stats] = run();
+      SCOPED_TRACE("seed " + std::to_string(seed) + " capacity " + std::to_string(max_per_segment) + ": " +
+                   stats.summary());
+      expectConflictFree(map, kinematics, plan.itineraries());
+      expectTableMatches(plan, map, kinematics);
+      EXPECT_LE(stats.final_failures, stats.first_failures);
+      if (stats.final_failures == stats.first_failures) {
+        EXPECT_LE(stats.final_cost, stats.first_cost + 1e-9);
+      }
+      EXPECT_DOUBLE_EQ(stats.final_cost, plan.sum_of_arrivals);
+      EXPECT_EQ(stats.tried[static_cast<std::size_t>(NeighbourhoodKind::PriorityOrder)], stats.iterations);
+      for (std::size_t i = 0; i < count; ++i) {
+        const RobotPlan& robot = plan.robots[i];
+        EXPECT_EQ(robot.robot, requests[i].robot);
+        if (robot.status != PlanStatus::Success) continue;
+        EXPECT_LE(robot.itinerary.arrival, requests[i].deadline + 1e-9);
+        EXPECT_GE(robot.itinerary.departure,
+                  requests[i].release_time + config.windowModel().startExit() - 1e-9);
+        EXPECT_EQ(robot.itinerary.visits.front().station, requests[i].start);
+        EXPECT_EQ(robot.itinerary.visits.back().station, requests[i].goal);
+        test::expectMatchesRouteTiming(map, config.windowModel(), robot.itinerary);
+      }
+      tried += stats.iterations;
+      kept += stats.improvements;
+      if (seed <= 3) {
+        const auto [again, stats_again] = run();
+        EXPECT_EQ(stats_again.improvements, stats.improvements);
+        EXPECT_EQ(stats_again.iterations, stats.iterations);
+        ASSERT_EQ(again.robots.size(), plan.robots.size());
+        for (std::size_t i = 0; i < plan.robots.size(); ++i) {
+          const auto& va = plan.robots[i].itinerary.visits;
+          const auto& vb = again.robots[i].itinerary.visits;
+          ASSERT_EQ(va.size(), vb.size()) << "robot " << i;
+          for (std::size_t v = 0; v < va.size(); ++v) {
+            EXPECT_EQ(va[v].station, vb[v].station);
+            EXPECT_EQ(va[v].t_in, vb[v].t_in);
+            EXPECT_EQ(va[v].t_out, vb[v].t_out);
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(tried, 0u);
+  EXPECT_GE(kept, 1u);
+}
+
+// The rail model on the shared small fab (single-lane loops and spurs, 40
+// robots port to port, priorities 1-3, as plan_improver_bench runs it): order
+// moves alone lower the prioritized plan's Σ arrival, validator-clean.
+TEST(PlanImproverTest, PriorityOrderMovesImproveTheSmallFab) {
+  RAIL_PLANNER_REQUIRE_SHARED(path, "fab/fab_small.map");
+  const track::MovingAiMap grid = track::loadMovingAiMap(path, 1.0);
+  const track::TrackMap& map = grid.track;
+  std::vector<StationIndex> ports;
+  for (StationIndex s = 0; s < map.stationCount(); ++s) {
+    if (map.neighbours(s).size() == 1) ports.push_back(s);
+  }
+  std::mt19937 random(7);
+  std::shuffle(ports.begin(), ports.end(), random);
+  std::vector<Request> requests;
+  for (std::size_t i = 0; i < 40 && 2 * i + 1 < ports.size(); ++i) {
+    Request request;
+    request.robot = static_cast<common::RobotId>(i + 1);
+    request.priority = 1 + static_cast<int>(i % 3);
+    request.start = ports[2 * i];
+    request.goal = ports[2 * i + 1];
+    requests.push_back(request);
+  }
+  const track::Kinematics kinematics{};
+  FleetPlanner planner(TimeWindowPlanner::Configuration(map, kinematics));
+  FleetPlan plan = planner.plan(requests);
+  ImproverOptions options;
+  options.time_limit_s = 600.0;
+  options.max_iterations = 40;
+  options.kinds.fill(false);
+  options.kinds[static_cast<std::size_t>(NeighbourhoodKind::PriorityOrder)] = true;
+  const ImprovementStats stats = PlanImprover(planner.planner()).improve(requests, plan, options);
+  SCOPED_TRACE(stats.summary());
+  expectConflictFree(map, kinematics, plan.itineraries());
+  expectTableMatches(plan, map, kinematics);
+  EXPECT_LE(stats.final_failures, stats.first_failures);
+  EXPECT_LT(stats.final_cost, stats.first_cost);
+  EXPECT_EQ(stats.iterations, 40u);
+}
+
+// The same on MAPF grids and on a single-lane ring with one-cell sidings
+// (the rail_ring layout, small): validator, the timestep checker, never
+// costlier; an interrupt during order moves returns a valid plan.
+TEST(PlanImproverTest, PriorityOrderMovesOnGridsAndARingAreValid) {
+  // A ring of 2 × 14 + 2 × 4 cells, sidings above and below every second column.
+  std::string ring = "type octile\nheight 8\nwidth 16\nmap\n";
+  const auto row = [](const std::string& text) { return text + "\n"; };
+  ring += row("@@.@.@.@.@.@.@@@");
+  ring += row("@..............@");
+  for (int r = 0; r < 4; ++r) ring += row("@.@@@@@@@@@@@@.@");
+  ring += row("@..............@");
+  ring += row("@@.@.@.@.@.@.@@@");
+  std::vector<GridInstance> instances;
+  for (std::uint32_t seed = 1; seed <= 4; ++seed) instances.push_back(randomGrid(60 + seed, 14, 14, 0.2, 30 + 4 * seed));
+  {
+    GridInstance instance{track::parseMovingAiMap(ring, "ring.map", 1.0), {}};
+    // The 12 sidings; robots start in 9 of them and go to others.
+    std::vector<track::GridCell> sidings;
+    for (int x = 2; x <= 12; x += 2) {
+      sidings.push_back({x, 0});
+      sidings.push_back({x, 7});
+    }
+    std::mt19937 random(5);
+    for (int k = 0; k < 3; ++k) {
+      std::vector<track::GridCell> goals = sidings;
+      std::shuffle(goals.begin(), goals.end(), random);
+      GridInstance copy = instance;
+      for (std::size_t i = 0; i < 9; ++i) {
+        track::ScenarioAgent agent;
+        agent.start = sidings[i];
+        agent.goal = goals[i];
+        copy.agents.push_back(agent);
+      }
+      instances.push_back(copy);
+    }
+  }
+  std::size_t kept = 0;
+  for (std::size_t n = 0; n < instances.size(); ++n) {
+    const GridInstance& instance = instances[n];
+    const auto requests = mapfRequests(instance);
+    const auto kinematics = mapfKinematics();
+    FleetPlanner planner(TimeWindowPlanner::Configuration(instance.map.track, kinematics));
+    FleetOptions fleet_options;
+    fleet_options.unplanned_starts = UnplannedStarts::Lazy;
+    fleet_options.max_restarts = 10;
+    FleetPlan plan = planner.plan(requests, fleet_options);
+    ImproverOptions options;
+    options.time_limit_s = 60.0;
+    options.max_iterations = 60;
+    options.seed = n + 1;
+    options.neighbourhood_size = 4;
+    options.kinds.fill(false);
+    options.kinds[static_cast<std::size_t>(NeighbourhoodKind::PriorityOrder)] = true;
+    const ImprovementStats stats = PlanImprover(planner.planner()).improve(requests, plan, options);
+    SCOPED_TRACE("instance " + std::to_string(n) + ": " + stats.summary());
+    expectConflictFree(instance.map.track, kinematics, plan.itineraries(), {},
+                       validation::ValidatorOptions::mapf());
+    EXPECT_EQ(mapfConflicts(instance.map, plan), 0u);
+    expectTableMatches(plan, instance.map.track, kinematics);
+    EXPECT_LE(stats.final_failures, stats.first_failures);
+    if (stats.final_failures == stats.first_failures) {
+      EXPECT_LE(stats.final_cost, stats.first_cost + 1e-9);
+    }
+    kept += stats.improvements;
+
+    // Interrupted after a few order moves, at whatever point it lands.
+    std::atomic<bool> interrupt{false};
+    std::atomic<std::size_t> progress{0};
+    std::thread raiser([&] {
+      while (progress.load() < 3) std::this_thread::yield();
+      interrupt.store(true);
+    });
+    ImproverOptions endless = options;
+    endless.time_limit_s = 600.0;
+    endless.max_iterations = 0;
+    endless.interrupt_flag = &interrupt;
+    endless.progress = &progress;
+    const double before = plan.sum_of_arrivals;
+    const std::size_t before_failures = plan.failures;
+    const ImprovementStats cut = PlanImprover(planner.planner()).improve(requests, plan, endless);
+    if (!cut.interrupted) interrupt.store(true);  // it ran out of moves first: let the raiser end
+    raiser.join();
+    expectConflictFree(instance.map.track, kinematics, plan.itineraries(), {},
+                       validation::ValidatorOptions::mapf());
+    EXPECT_EQ(mapfConflicts(instance.map, plan), 0u);
+    expectTableMatches(plan, instance.map.track, kinematics);
+    EXPECT_LE(plan.failures, before_failures);
+    if (plan.failures == before_failures) {
+      EXPECT_LE(plan.sum_of_arrivals, before + 1e-9);
+    }
+  }
+  EXPECT_GE(kept, 1u);
+}
+
+// MAPF mode leaves priority-order moves out unless asked (MapfOptions::order_moves).
+TEST(PlanImproverTest, MapfModeDrawsOrderMovesOnlyWhenAsked) {
+  const GridInstance instance = randomGrid(21, 16, 16, 0.2, 50);
+  MapfOptions options;
+  options.improve_time_s = 600.0;
+  options.improve_iterations = 80;
+  const MapfResult without = solveMapf(instance.map, instance.agents, options);
+  EXPECT_EQ(without.improvement.tried[static_cast<std::size_t>(NeighbourhoodKind::PriorityOrder)], 0u);
+  EXPECT_EQ(without.improvement.iterations, 80u);
+  options.order_moves = true;
+  const MapfResult with = solveMapf(instance.map, instance.agents, options);
+  EXPECT_GT(with.improvement.tried[static_cast<std::size_t>(NeighbourhoodKind::PriorityOrder)], 0u);
+  expectConflictFree(instance.map.track, mapfKinematics(), with.itineraries, {},
+                     validation::ValidatorOptions::mapf());
+  EXPECT_LE(with.soc, with.first_soc);
+  EXPECT_EQ(with.first_soc, without.first_soc);
 }
 
 }  // namespace

@@ -83,6 +83,11 @@ struct MapfOptions {
   std::uint64_t seed = 1;  ///< the improver's (and the restarts') seed
   std::size_t neighbourhood_size = 8;  ///< agents the improver re-plans together
   std::size_t improve_iterations = 0;  ///< the improver's max_iterations (0: only the budget)
+  /// The improver's priority-order moves (ImproverOptions::order_moves). Off
+  /// in MAPF mode: on the dev maps and the single-lane ring they kept no
+  /// neighbourhood and cost a third more time per iteration
+  /// (docs/plan_improver.md).
+  bool order_moves = false;
   /// The first solution's order (priorityOrder()): shortest first halves the
   /// excess over the sum of shortest paths of the id order on the dev maps
   /// (docs/plan_improver.md).

@@ -23,12 +23,22 @@ enum class NeighbourhoodKind : std::uint8_t {
   /// neighbours) and the junctions nearest to it: where routes cross.
   Intersection,
   /// Robots drawn at random.
-  Random
+  Random,
+  /// A change of the priority order (prioritized LNS): a delayed robot and
+  /// its convoy (the robots whose solo routes drive part of its solo route
+  /// the same way and none of it the other way) move above the highest-ranked
+  /// robot that drives part of it the other way (without one: the robot
+  /// alone, to just before a higher-ranked robot in its way), and everyone
+  /// from that rank on is re-planned in the new order (up to
+  /// ImproverOptions::order_suffix robots). The only kind that can change
+  /// the order in which robots pass each other where the others' fixed
+  /// windows leave no way around (single lanes).
+  PriorityOrder
 };
 
-inline constexpr std::size_t kNeighbourhoodKindCount = 3;
+inline constexpr std::size_t kNeighbourhoodKindCount = 4;
 
-/// "delayed_path", "intersection", "random".
+/// "delayed_path", "intersection", "random", "priority_order".
 const char* toString(NeighbourhoodKind kind);
 
 /// Limits and tuning of PlanImprover::improve().
@@ -48,6 +58,13 @@ struct ImproverOptions {
   /// follows the improvement per robot it brought.
   double reaction = 0.1;
   std::size_t max_expansions_per_robot = 0;  ///< 0: no limit
+  /// The neighbourhood kinds drawn, by NeighbourhoodKind (at least one):
+  /// all by default. MAPF mode leaves PriorityOrder out (MapfOptions::order_moves).
+  std::array<bool, kNeighbourhoodKindCount> kinds{{true, true, true, true}};
+  /// Robots a priority-order move re-plans at most (the moved robot and the
+  /// ranks from its new one on; >= 2). Below the fleet's size, the robots
+  /// ranked after the cap keep their routes.
+  std::size_t order_suffix = 32;
   /// Raised by improve() after every neighbourhood (for observers: a test
   /// raising the interrupt mid-search, a progress display). May be null.
   std::atomic<std::size_t>* progress = nullptr;
@@ -115,7 +132,8 @@ class PlanImprover {
    * @return what was done, the first and the final cost
    * @throw std::invalid_argument when requests and plan.robots differ in size
    *        or robot ids, a robot's itinerary is empty, or options are invalid
-   *        (neighbourhood_size 0, reaction outside (0, 1], NaN time limit)
+   *        (neighbourhood_size 0, order_suffix below 2, no kind, reaction
+   *        outside (0, 1], NaN time limit)
    */
   ImprovementStats improve(const std::vector<Request>& requests, FleetPlan& plan,
                            const ImproverOptions& options = {});
