@@ -280,6 +280,7 @@ class Search {
     if (pick == requests_.size()) return;
     tabu_.insert(pick);
     add(pick, out);
+    addBlockers(pick, out);
     for (std::size_t next = 0; next < out.size() && out.size() < size_; ++next) {
       const std::size_t robot = out[next];
       if (solo_[robot].empty()) continue;
@@ -289,6 +290,22 @@ class Search {
         holdersAt(visit.station, visit.t_in, until, out);
         if (out.size() >= size_) break;
       }
+    }
+  }
+
+  // The robots that make `robot` wait, first: those that hold its goal
+  // after its solo arrival (it can park only after the last of them), then
+  // those in the next station of its route while it waits.
+  void addBlockers(std::size_t robot, std::vector<std::size_t>& out) {
+    const auto& visits = plan_.robots[robot].itinerary.visits;
+    holdersAt(requests_[robot].goal, solo_[robot].arrival, kInfiniteTime, out);
+    double shortest_dwell = kInfiniteTime;
+    for (std::size_t v = 1; v + 1 < visits.size(); ++v) {
+      shortest_dwell = std::min(shortest_dwell, visits[v].t_out - visits[v].t_in);
+    }
+    for (std::size_t v = 0; v + 1 < visits.size() && out.size() < size_; ++v) {
+      if (v > 0 && visits[v].t_out - visits[v].t_in <= shortest_dwell + kCostEpsilon) continue;
+      holdersAt(visits[v + 1].station, visits[v].t_in, visits[v].t_out, out);
     }
   }
 
