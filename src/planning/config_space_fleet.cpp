@@ -223,6 +223,7 @@ MapfResult solveMapfWith(const track::MovingAiMap& map, const std::vector<track:
     improver_options.neighbourhood_size = options.neighbourhood_size;
     improver_options.max_iterations = options.improve_iterations;
     improver_options.kinds[static_cast<std::size_t>(NeighbourhoodKind::PriorityOrder)] = options.order_moves;
+    improver_options.delayed_first = true;  // pays on MAPF grids (ImproverOptions::delayed_first)
     TimeWindowPlanner planner(TimeWindowPlanner::Configuration(map.track, mapfKinematics(map.cell_m)));
     improvement = PlanImprover(planner).improve(requests, plan, improver_options);
   }

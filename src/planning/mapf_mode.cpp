@@ -111,6 +111,7 @@ MapfResult solveMapf(const track::MovingAiMap& map, const std::vector<track::Sce
     improver_options.neighbourhood_size = options.neighbourhood_size;
     improver_options.max_iterations = options.improve_iterations;
     improver_options.kinds[static_cast<std::size_t>(NeighbourhoodKind::PriorityOrder)] = options.order_moves;
+    improver_options.delayed_first = true;  // pays on MAPF grids (ImproverOptions::delayed_first)
     if (improver_options.time_limit_s > 0.0) {
       improvement = PlanImprover(planner.planner()).improve(requests, plan, improver_options);
     }

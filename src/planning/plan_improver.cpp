@@ -107,7 +107,8 @@ class Search {
       ++stats.iterations;
       // (With the whole fleet as the neighbourhood every kind is a restart.)
       const bool order_move = kind == NeighbourhoodKind::PriorityOrder && size_ < requests_.size();
-      const double gain = replan(neighbourhood, order_move);
+      const bool delayed_first = kind == NeighbourhoodKind::DelayedPath && options_.delayed_first;
+      const double gain = replan(neighbourhood, order_move, delayed_first);
       if (gain > 0.0) {
         ++stats.improved[k];
         ++stats.improvements;
@@ -488,9 +489,11 @@ class Search {
     }
   }
 
-  // Re-plans a neighbourhood in a random order; keeps it when the cost falls.
+  // Re-plans a neighbourhood in a random order (an order move's in its
+  // order; with delayed_first, a delayed_path one with its delayed robot
+  // first); keeps it when the cost falls.
   // Returns the cost removed (0 when the old routes were put back).
-  double replan(std::vector<std::size_t>& neighbourhood, bool order_move) {
+  double replan(std::vector<std::size_t>& neighbourhood, bool order_move, bool delayed_first) {
     std::vector<std::pair<std::size_t, RobotPlan>> old;
     old.reserve(neighbourhood.size());
     std::size_t old_failures = 0;
@@ -507,7 +510,10 @@ class Search {
     if (neighbourhood.size() == requests_.size() && !order_move) {
       tried_orders_.insert(hashOrder(neighbourhood));  // planned in the order collect() gave
     } else if (!order_move) {
-      std::shuffle(neighbourhood.begin(), neighbourhood.end(), random_);
+      // With delayed_first, a delayed_path neighbourhood's delayed robot
+      // (collect() put it first) stays first: it is re-planned before the
+      // robots in its way.
+      std::shuffle(neighbourhood.begin() + (delayed_first ? 1 : 0), neighbourhood.end(), random_);
     }
     // Without failures to mend, the new routes must beat the old cost: each
     // robot gets a deadline that leaves the others behind it their solo

@@ -784,6 +784,91 @@ TEST(PlanImproverTest, PriorityOrderMovesOnGridsAndARingAreValid) {
   EXPECT_GE(kept, 1u);
 }
 
+// delayed_first (MAPF mode's choice) on random grids and rail lattices: valid
+// (validator, timestep checker, timing), never costlier, the same plan for
+// the same seed.
+TEST(PlanImproverTest, DelayedFirstPlansAreValidNeverCostlierAndRepeatable) {
+  const auto improve = [](TimeWindowPlanner& planner, const std::vector<Request>& requests, FleetPlan& plan,
+                          std::uint64_t seed) {
+    ImproverOptions options;
+    options.time_limit_s = 60.0;
+    options.max_iterations = 60;
+    options.seed = seed;
+    options.delayed_first = true;
+    return PlanImprover(planner).improve(requests, plan, options);
+  };
+  std::size_t improved = 0;
+  for (std::uint32_t seed = 1; seed <= 4; ++seed) {
+    const GridInstance instance = randomGrid(80 + seed, 16, 16, 0.2, 30 + 5 * seed);
+    const auto requests = mapfRequests(instance);
+    const auto kinematics = mapfKinematics();
+    std::vector<FleetPlan> plans;
+    for (int run = 0; run < 2; ++run) {
+      FleetPlanner planner(TimeWindowPlanner::Configuration(instance.map.track, kinematics));
+      FleetOptions fleet_options;
+      fleet_options.unplanned_starts = UnplannedStarts::Lazy;
+      fleet_options.max_restarts = 3;
+      FleetPlan plan = planner.plan(requests, fleet_options);
+      const ImprovementStats stats = improve(planner.planner(), requests, plan, seed);
+      SCOPED_TRACE("grid seed " + std::to_string(seed) + ": " + stats.summary());
+      expectConflictFree(instance.map.track, kinematics, plan.itineraries(), {},
+                         validation::ValidatorOptions::mapf());
+      EXPECT_EQ(mapfConflicts(instance.map, plan), 0u);
+      expectTableMatches(plan, instance.map.track, kinematics);
+      EXPECT_LE(stats.final_failures, stats.first_failures);
+      if (stats.final_failures == stats.first_failures) {
+        EXPECT_LE(stats.final_cost, stats.first_cost + 1e-9);
+      }
+      if (run == 0 && stats.final_cost < stats.first_cost) ++improved;
+      plans.push_back(plan);
+    }
+    ASSERT_EQ(plans[0].robots.size(), plans[1].robots.size());
+    for (std::size_t i = 0; i < plans[0].robots.size(); ++i) {
+      const auto& va = plans[0].robots[i].itinerary.visits;
+      const auto& vb = plans[1].robots[i].itinerary.visits;
+      ASSERT_EQ(va.size(), vb.size()) << "robot " << i;
+      for (std::size_t v = 0; v < va.size(); ++v) {
+        EXPECT_EQ(va[v].station, vb[v].station);
+        EXPECT_EQ(va[v].t_in, vb[v].t_in);
+      }
+    }
+  }
+  for (std::uint32_t seed = 1; seed <= 4; ++seed) {
+    const auto kinematics = test::railKinematics(1 + static_cast<int>(seed % 2) * 3);
+    const auto map = rail_planner::test::randomLatticeTrack(seed + 90, 7, 8, 0.3);
+    const TimeWindowPlanner::Configuration config(map, kinematics);
+    std::mt19937 random(seed);
+    const std::size_t count = 10;
+    const auto stations = test::distinctStations(random, 2 * count, map.stationCount());
+    std::vector<Request> requests;
+    for (std::size_t i = 0; i < count; ++i) {
+      Request request;
+      request.robot = static_cast<common::RobotId>(i + 1);
+      request.priority = 1 + static_cast<int>(i % 3);
+      request.start = stations[i];
+      request.goal = stations[count + i];
+      request.release_time = static_cast<double>(i % 4);
+      requests.push_back(request);
+    }
+    FleetPlanner planner(config);
+    FleetPlan plan = planner.plan(requests);
+    const ImprovementStats stats = improve(planner.planner(), requests, plan, seed);
+    SCOPED_TRACE("rail seed " + std::to_string(seed) + ": " + stats.summary());
+    expectConflictFree(map, kinematics, plan.itineraries());
+    expectTableMatches(plan, map, kinematics);
+    EXPECT_LE(stats.final_failures, stats.first_failures);
+    if (stats.final_failures == stats.first_failures) {
+      EXPECT_LE(stats.final_cost, stats.first_cost + 1e-9);
+    }
+    for (std::size_t i = 0; i < count; ++i) {
+      if (plan.robots[i].status != PlanStatus::Success) continue;
+      EXPECT_EQ(plan.robots[i].itinerary.visits.back().station, requests[i].goal);
+      test::expectMatchesRouteTiming(map, config.windowModel(), plan.robots[i].itinerary);
+    }
+  }
+  EXPECT_GE(improved, 2u);
+}
+
 // MAPF mode leaves priority-order moves out unless asked (MapfOptions::order_moves).
 TEST(PlanImproverTest, MapfModeDrawsOrderMovesOnlyWhenAsked) {
   const GridInstance instance = randomGrid(21, 16, 16, 0.2, 50);

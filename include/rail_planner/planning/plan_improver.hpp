@@ -61,6 +61,12 @@ struct ImproverOptions {
   /// The neighbourhood kinds drawn, by NeighbourhoodKind (at least one):
   /// all by default. MAPF mode leaves PriorityOrder out (MapfOptions::order_moves).
   std::array<bool, kNeighbourhoodKindCount> kinds{{true, true, true, true}};
+  /// Re-plan a delayed_path neighbourhood's delayed robot first, the others
+  /// in a random order (false: all in a random order). On in MAPF mode: on
+  /// random-32-32-10 200 and warehouse 400 it lowered the soc after 400
+  /// neighbourhoods in each of 3 seeds; in the rail model (fab_small) it
+  /// raised Σ arrival in each (docs/plan_improver.md).
+  bool delayed_first = false;
   /// Robots a priority-order move re-plans at most (the moved robot and the
   /// ranks from its new one on; >= 2). Below the fleet's size, the robots
   /// ranked after the cap keep their routes.
