@@ -45,7 +45,8 @@ std::string metricsTable(const SimMetrics& m) {
   row("coordinating calls", count(m.coordinated_calls));
   row("late events", count(m.late_events));
   row("lag events", count(m.lag_events));
-  row("faults / repairs", count(m.faults) + " / " + count(m.repairs));
+  row("faults / repairs", count(m.faults) + " / " + count(m.repairs) + " (" + count(m.faults_on_segments) +
+                              " on segments)");
   row("delays", count(m.delays));
   row("horizon rolls", count(m.rolls));
   row("refused plans", count(m.refused_plans));

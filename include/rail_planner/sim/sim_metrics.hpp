@@ -34,6 +34,7 @@ struct SimMetrics {
   std::size_t late_events = 0;          ///< late reports that became events
   std::size_t lag_events = 0;           ///< a robot's exact lag behind its plan (> 0.5 s) announced as a late event
   std::size_t faults = 0;
+  std::size_t faults_on_segments = 0;   ///< of those, breakdowns between stations (on a segment)
   std::size_t repairs = 0;
   std::size_t delays = 0;               ///< random delays applied
   std::size_t rolls = 0;                ///< horizon rolls

@@ -235,43 +235,48 @@ void SimRun::onRoll(common::Time t) {
 
 void SimRun::onFault(common::RobotId robot, common::Duration repair_after, common::Time t) {
   Bot& b = bot(robot);
-  if (b.faulted || b.fault_pending) return;  // a scripted fault of a robot already down
-  b.fault_pending = true;
-  b.fault_repair_after_s = repair_after;
-  breakDown(b, t);
+  if (b.faulted) return;  // a scripted fault of a robot already down
+  breakDown(b, repair_after, t);
 }
 
-void SimRun::breakDown(Bot& b, common::Time t) {
+void SimRun::breakDown(Bot& b, common::Duration repair_after, common::Time t) {
   const common::RobotId robot = b.spec.id;
+  // It stops at once where it is, in a station zone or between stations:
+  // the Table 1 kinematics change speed without braking (as the windows
+  // do), and the place it reports is where it stands from then on.
   b.model->advanceTo(t);
+  account(b);
+  const MotionMode mode = b.model->state().mode;  // what it was doing
+  b.model->fault(t);
   const MotionState s = b.model->state();
   const bool under_way = b.model->hasReservation() && !s.arrived &&
                          session_.coordinator().status(robot) == coordination::RobotStatus::Planned;
-  // The session places a broken-down robot by its plan (README, known gaps):
-  // a breakdown drawn while the robot drives takes effect when it next
-  // stands in a station zone (waiting there, or at the end of its leg).
-  const bool standing = s.mode == MotionMode::Waiting || s.mode == MotionMode::Delayed || s.mode == MotionMode::Idle;
-  if (s.station == common::kNoStation || !standing) return;
-  if (under_way && b.model->lag() > 0.0 && s.on_route) {
-    // Behind its plan: tell the session first, so that its plan has the
-    // robot where it really stands.
+  if (s.station != common::kNoStation && under_way && b.model->lag() > 0.0 && s.on_route) {
+    // Behind its plan in a zone: tell the session first, so that its plan
+    // has the robot where it really stands.
     const auto start = Clock::now();
     const session::SessionResult late = session_.robotLate(robot, s.station, b.model->lag(), t);
     took(late, robot, t, msSince(start), nullptr);
   }
-  const common::Duration repair_after = b.fault_repair_after_s;
-  b.fault_pending = false;
-  account(b);
-  b.model->fault(t);
   b.faulted = true;
+  b.stopped = true;
+  b.stopped_on_segment = s.station == common::kNoStation;
   ++m_.faults;
+  if (b.stopped_on_segment) ++m_.faults_on_segments;
+  // The session is told where it stands: the zone it is in, or the
+  // segment, the end it drives toward and the offset.
   const auto start = Clock::now();
-  const session::SessionResult r = session_.robotFault(robot, t);
+  const session::SessionResult r = session_.robotFault(robot, t, s.railPosition(session_.map()));
   took(r, robot, t, msSince(start), "fault");
   const timing::Itinerary& held = session_.coordinator().itinerary(robot);
+  const auto id = [&](common::StationIndex i) {
+    return static_cast<std::int64_t>(i == common::kNoStation ? -1 : session_.map().station(i).id);
+  };
   trace_.write(TraceLine(t, "fault").add("robot", robot).add("repair_after_s", repair_after)
-                   .add("at", static_cast<std::int64_t>(s.station == common::kNoStation ? -1 : session_.map().station(s.station).id))
-                   .add("mode", toString(s.mode))
+                   .add("at", id(s.station))
+                   .add("segment", b.stopped_on_segment ? static_cast<std::int64_t>(s.segment) : std::int64_t{-1})
+                   .add("toward", id(s.to)).add("offset_m", s.offset_m)
+                   .add("mode", toString(mode))
                    .add("planned_at", held.empty() ? std::int64_t{-1} : session_.map().station(held.goal()).id));
   // What the dispatcher had for it, before it hands its deliveries on.
   std::vector<tasks::PlannedDelivery> before;
@@ -308,8 +313,7 @@ void SimRun::breakDown(Bot& b, common::Time t) {
 void SimRun::onRepair(common::RobotId robot, common::Time t) {
   Bot& b = bot(robot);
   if (!b.faulted) return;
-  b.model->repair(t);
-  b.faulted = false;
+  b.faulted = false;  // it drives on with the session's next plan (syncPlan())
   ++m_.repairs;
   trace_.write(TraceLine(t, "repair").add("robot", robot));
   const auto start = Clock::now();
@@ -339,7 +343,6 @@ bool SimRun::atGoal(const Bot& b) const {
 }
 
 void SimRun::stepRobot(Bot& b, common::Time t) {
-  if (b.fault_pending) breakDown(b, t);
   if (b.faulted) return;
   if (b.pending_delay_s > 0.0) tryDelay(b, t);
   const bool driving = b.phase == Phase::ToDepot || b.phase == Phase::ToWorkstation || b.phase == Phase::Relocating;
@@ -569,9 +572,22 @@ void SimRun::took(const session::SessionResult& r, common::RobotId robot, common
 void SimRun::syncPlan(Bot& b, common::Time t) {
   const timing::Itinerary& plan = session_.coordinator().itinerary(b.spec.id);
   if (plan.empty()) return;
+  bool resumed = false;
+  if (b.stopped) {
+    // Broken down: it moves again only on a plan that drives on from where
+    // it stands, made once it is repaired.
+    if (b.faulted || session_.coordinator().status(b.spec.id) != coordination::RobotStatus::Planned) return;
+    b.model->repair(t);
+    b.stopped = false;
+    resumed = true;
+  }
   b.model->advanceTo(t);
   account(b);
   if (const auto refused = b.model->setReservation(plan, t)) {
+    if (resumed) {  // it stays where it stands
+      b.model->fault(t);
+      b.stopped = true;
+    }
     ++m_.refused_plans;
     trace_.write(TraceLine(t, "refused").add("robot", b.spec.id).add("why", *refused));
     return;

@@ -41,14 +41,19 @@ class SimRun {
     common::StationIndex workstation = common::kNoStation;
     common::Time busy_until = -common::kInfiniteTime;  ///< end of its dwell
     bool faulted = false;
+    /// Broken down: it stands where it stopped (its model stopped, on the
+    /// plan it drove) until, repaired, the session plans it on from there
+    /// (status Planned). Until then the session's plan for it ends with the
+    /// last visit it had begun, and the closures hold where it really
+    /// stands: a plan it cannot drive from its place (between stations, or
+    /// in a zone it was leaving behind its plan).
+    bool stopped = false;
+    bool stopped_on_segment = false;  ///< of a breakdown between stations (for the metrics)
     common::Time locked_since = common::kInfiniteTime;
     double last_arc_m = 0.0;
     common::Duration pending_delay_s = 0.0;
-    /// A breakdown drawn while it drove between stations: it happens in the next station zone.
     common::Time announced_at = -common::kInfiniteTime;  ///< its last announcement of its lag
     common::Duration announced_lag_s = 0.0;  ///< the lag it announced last (0: caught up since)
-    bool fault_pending = false;
-    common::Duration fault_repair_after_s = 0.0;
     /// When each plan it took started (for the window), and the plans that touch the window.
     std::vector<std::pair<common::Time, std::optional<timing::Itinerary>>> window_log;
   };
@@ -60,7 +65,7 @@ class SimRun {
   void onSample(common::Time t);
   void onNotifications(std::size_t first, common::Time t);
   void onFault(common::RobotId robot, common::Duration repair_after, common::Time t);
-  void breakDown(Bot& b, common::Time t);
+  void breakDown(Bot& b, common::Duration repair_after, common::Time t);
   void onRepair(common::RobotId robot, common::Time t);
   void onDelay(common::RobotId robot, common::Time t);
   void onRoll(common::Time t);
