@@ -1,4 +1,5 @@
 rail_planner_add_test(sim_test SOURCES
+  depot_queue_test.cpp
   motion_model_test.cpp
   pass_order_delay_test.cpp
   safety_checker_test.cpp

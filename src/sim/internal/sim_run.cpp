@@ -382,19 +382,33 @@ bool SimRun::issueLeg(Bot& b, common::Time t) {
     b.leg_issued = true;
     return true;
   }
-  // Another robot's plan ends there (parked or heading there): wait a turn.
-  bool locked = false;
+  // Wait a turn (first come, first served) while another robot's plan ends
+  // there and it has not arrived yet, another robot is held on its way
+  // there, or another robot asked for the same station first and waits;
+  // against a robot parked there (its dwell, or its own next leg waiting),
+  // up to lock_patience_s (that breaks a cycle of parked robots each
+  // waiting for the other's station). A leg that goes anyway while another
+  // robot is on its way or held for the same station takes it from that
+  // robot whenever it outranks it (the coordinator holds the lower-ranked
+  // one), and a low-ranked robot at a busy depot starved for the rest of
+  // the run (demo, faults and delays: robot 6 held short of depot 579 from
+  // 1,299 s to the end while four later legs overtook it).
+  if (!std::isfinite(b.locked_since)) b.locked_since = t;
+  bool parked_there = false;
   for (const Bot& o : bots_) {
-    if (&o == &b || c.status(o.spec.id) != coordination::RobotStatus::Planned) continue;
-    if (c.request(o.spec.id).goal == b.goal) {
-      locked = true;
-      break;
+    if (&o == &b) continue;
+    if (!o.leg_issued && o.goal == b.goal && std::isfinite(o.locked_since) &&
+        (o.locked_since < b.locked_since || (o.locked_since == b.locked_since && o.spec.id < b.spec.id))) {
+      return false;  // it asked first
     }
+    if (c.request(o.spec.id).goal != b.goal) continue;
+    const coordination::RobotStatus status = c.status(o.spec.id);
+    if (status == coordination::RobotStatus::Held) return false;
+    if (status != coordination::RobotStatus::Planned) continue;
+    if (!atGoal(o)) return false;
+    parked_there = true;
   }
-  if (locked) {
-    if (!std::isfinite(b.locked_since)) b.locked_since = t;
-    if (t - b.locked_since < options_.lock_patience_s) return false;
-  }
+  if (parked_there && t - b.locked_since < options_.lock_patience_s) return false;
   b.locked_since = common::kInfiniteTime;
   planning::Request q;
   q.robot = id;

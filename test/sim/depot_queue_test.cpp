@@ -1,0 +1,56 @@
+// Legs into a busy station are served first come, first served
+// (SimRun::issueLeg). Before, a leg that had waited lock_patience_s went
+// anyway while another robot was still driving to, or held short of, the
+// same depot, and took the depot from it whenever it outranked it: with
+// faults and delays a low-ranked robot could stand held short of depot 579
+// for the rest of the hour, and the demo day ended with deliveries pending.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "rail_planner/sim/simulator.hpp"
+#include "rail_planner/tasks/task_loader.hpp"
+#include "rail_planner/track/workshop_loader.hpp"
+
+namespace rail_planner::sim {
+namespace {
+
+SimScenario demoDay() {
+  SimScenario s;
+  s.workshop = track::loadWorkshopConfig(std::string(TEST_DATA_DIR) + "/workshop_demo.yaml");
+  const tasks::TaskConfig tasks =
+      tasks::loadTaskConfig(std::string(TEST_DATA_DIR) + "/tasks/demo_tasks.yaml", s.workshop);
+  s.delivery = tasks.setup;
+  s.notifications = tasks.notifications;
+  return s;
+}
+
+// As `rail_planner simulate --config config/workshop_demo.yaml --tasks
+// config/tasks/demo_tasks.yaml --robots 6 --hours 1 --faults 1200,60
+// --delays 10 --seed S --validate`: seeds 1 and 16 ended with 3 and 1
+// deliveries pending at e1b2a65 (seed 11 with 5 once breakdowns happened
+// between stations too), each a robot queued behind depot 579.
+TEST(SimulatorDepotQueueTest, WithFaultsAndDelaysTheDemoDayDeliversEverything) {
+  for (const std::uint64_t seed : {1u, 11u, 16u}) {
+    SCOPED_TRACE(seed);
+    SimulatorOptions o;
+    o.hours = 1.0;
+    o.seed = seed;
+    o.validate_plans = true;
+    o.faults.mtbf_s = 1200.0;
+    o.faults.mttr_s = 60.0;
+    o.faults.delays_per_hour = 10.0;
+    const SimResult r = Simulator(demoDay(), o).run();
+    EXPECT_GT(r.metrics.faults, 0u);
+    EXPECT_EQ(r.metrics.safety_violations, 0u);
+    for (const SafetyViolation& v : r.violations) ADD_FAILURE() << toString(v.kind) << " at " << v.first_seen;
+    EXPECT_EQ(r.metrics.invalid_plans, 0u);
+    EXPECT_EQ(r.metrics.deliveries_released, 15u);
+    EXPECT_EQ(r.metrics.deliveries_done, 15u);
+    EXPECT_EQ(r.metrics.deliveries_pending, 0u);
+    EXPECT_EQ(r.metrics.deliveries_lost, 0u);
+  }
+}
+
+}  // namespace
+}  // namespace rail_planner::sim
