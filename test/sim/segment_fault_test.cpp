@@ -162,5 +162,33 @@ TEST(SimulatorSegmentFaultTest, ARobotBrokenDownOnASegmentIsRoutedAroundAndDrive
   EXPECT_TRUE(arrived_after_repair);
 }
 
+// Seed 18 of the demo day with faults and delays (as `rail_planner simulate
+// ... --faults 1200,60 --delays 10 --seed 18`): robot 6 breaks down at
+// 1,229 s in station 587's zone, 0.6 m past the station, leaving it. Repaired,
+// its plan has its rear out of 587 at once: 0.87 s behind. The lag it
+// announced went to the station after the first visit of 587 in its route's
+// history (586, refused: not on its remaining route), so it drove on 0.87 s
+// late unannounced and met robot 5 in station 1079's zone at 1,369 s. Now
+// the station after its latest visit of 587 (588) takes the lag.
+TEST(SimulatorSegmentFaultTest, ARobotRepairedInAZoneItWasLeavingAnnouncesItsLagAtTheStationAhead) {
+  SimulatorOptions o;
+  o.hours = 1.0;
+  o.seed = 18;
+  o.validate_plans = true;
+  o.faults.mtbf_s = 1200.0;
+  o.faults.mttr_s = 60.0;
+  o.faults.delays_per_hour = 10.0;
+  std::ostringstream trace;
+  o.trace = &trace;
+  const SimResult r = Simulator(demoDay(), o).run();
+  EXPECT_GT(r.metrics.faults_on_segments, 0u);
+  EXPECT_EQ(r.metrics.safety_violations, 0u);
+  for (const SafetyViolation& v : r.violations) ADD_FAILURE() << toString(v.kind) << " at " << v.first_seen;
+  EXPECT_EQ(r.metrics.invalid_plans, 0u);
+  EXPECT_EQ(r.metrics.deliveries_lost, 0u);
+  EXPECT_NE(trace.str().find("{\"t\":1229.277,\"type\":\"fault\",\"robot\":6,"), std::string::npos);
+  EXPECT_EQ(trace.str().find("\"type\":\"lag_refused\",\"robot\":6,"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace rail_planner::sim

@@ -530,10 +530,12 @@ void SimRun::announceLag(Bot& b, common::Time t) {
   session::SessionResult late = session_.robotLate(b.spec.id, where, lag, t);
   if (!late.applied() && now.station != common::kNoStation) {
     // Its plan has it out of this zone already (it should have set off):
-    // the station its plan has it driving into.
+    // the station its plan has it driving into from its latest visit there
+    // (the route holds its history: the first visit of that station may be
+    // long past, and the station after it one the robot will not drive into).
     const auto& visits = b.model->reservation()->visits;
-    for (std::size_t i = 0; i + 1 < visits.size(); ++i) {
-      if (visits[i].station != now.station) continue;
+    for (std::size_t i = visits.size() - 1; i-- > 0;) {
+      if (visits[i].station != now.station || visits[i].t_in > t) continue;
       where = visits[i + 1].station;
       late = session_.robotLate(b.spec.id, where, lag, t);
       break;
