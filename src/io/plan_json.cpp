@@ -5,8 +5,6 @@
 #include <cstdint>
 #include <algorithm>
 #include <fstream>
-#include <map>
-#include <tuple>
 #include <utility>
 #include <limits>
 #include <optional>
@@ -18,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rail_planner/common/config_error.hpp"
+#include "rail_planner/timing/pass_order.hpp"
 
 namespace rail_planner::io {
 namespace {
@@ -372,20 +371,12 @@ void writePlanJson(std::ostream& out, const PlanDocument& plan, const track::Tra
                                     {"max_robots_per_segment", k.max_robots_per_segment},
                                     {"turn_angle_deg", k.turn_angle_deg}};
   // The pass order (issue 15 item 4): for each visit, the visit that holds
-  // its station last before it (by t_in; the execution contract: a robot
-  // enters only once that one has left).
-  std::map<common::StationIndex, std::vector<std::tuple<common::Time, std::size_t, std::size_t>>> passes;
-  for (std::size_t r = 0; r < plan.robots.size(); ++r) {
-    const auto& visits = plan.robots[r].itinerary.visits;
-    for (std::size_t v = 0; v < visits.size(); ++v) passes[visits[v].station].emplace_back(visits[v].t_in, r, v);
-  }
-  std::map<std::pair<std::size_t, std::size_t>, std::pair<std::size_t, std::size_t>> after;
-  for (auto& [station, list] : passes) {
-    std::sort(list.begin(), list.end());
-    for (std::size_t i = 1; i < list.size(); ++i) {
-      after[{std::get<1>(list[i]), std::get<2>(list[i])}] = {std::get<1>(list[i - 1]), std::get<2>(list[i - 1])};
-    }
-  }
+  // its station last before it (the execution contract: a robot enters only
+  // once that one has left).
+  std::vector<timing::Itinerary> itineraries;
+  itineraries.reserve(plan.robots.size());
+  for (const PlannedRobot& robot : plan.robots) itineraries.push_back(robot.itinerary);
+  const auto after = timing::stationPassOrder(itineraries);
   ordered_json robots = ordered_json::array();
   for (std::size_t r = 0; r < plan.robots.size(); ++r) {
     const PlannedRobot& robot = plan.robots[r];
@@ -398,10 +389,9 @@ void writePlanJson(std::ostream& out, const PlanDocument& plan, const track::Tra
       ordered_json entry{{"station", stationId(map, visit.station, where)},
                          {"t_in", finiteNumber(visit.t_in, where + " t_in")},
                          {"t_out", timeOrNull(visit.t_out, where + " t_out")}};
-      const auto before = after.find({r, v});
-      if (before != after.end()) {
-        entry["after"] = ordered_json{{"robot", plan.robots[before->second.first].itinerary.robot},
-                                      {"visit", before->second.second}};
+      if (const auto& before = after[r][v]) {
+        entry["after"] = ordered_json{{"robot", plan.robots[before->itinerary].itinerary.robot},
+                                      {"visit", before->visit}};
       }
       visits.push_back(std::move(entry));
     }
