@@ -2,8 +2,11 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
+#include <set>
 #include <string>
+#include <vector>
 
 #include <lcm/lcm-cpp.hpp>
 
@@ -12,7 +15,9 @@
 #include "rail_planner/sim/uwb_tag.hpp"
 #include "rail_planner/track/workshop_config.hpp"
 #include "rail_planner/uwb/tdoa_csv.hpp"
+#include "rail_planner_adapters/reserved_plan.hpp"
 #include "rail_planner_lcm/reservation_t.hpp"
+#include "rail_planner_lcm/robot_state_t.hpp"
 
 namespace rail_planner_lcm {
 
@@ -30,6 +35,19 @@ struct RobotAgentOptions {
   std::optional<double> fault_after_departure_s;
   /// Repaired this many seconds after it broke down (nullopt: never).
   std::optional<double> repair_after_s;
+  /// Made late: stopped where it is this many seconds after it first sets
+  /// off (as fault_after_departure_s; nullopt: never) ...
+  std::optional<double> delay_after_departure_s;
+  /// ... for this many seconds (> 0 with delay_after_departure_s).
+  double delay_for_s = 0.0;
+  /// Honour the pass order (the visits' after_robots): its front enters a
+  /// station only once every robot named there has left that station's
+  /// zone. False only to show what happens without it.
+  bool follow_pass_order = true;
+  /// Another robot's last state older than this (s, > 0) is stale: it may
+  /// be anywhere, so a robot that waits for it keeps waiting (a broken-down
+  /// robot is silent, but stays where its FAULT said it stands).
+  double stale_after_s = 1.0;
   rail_planner::uwb::AnchorTable anchors;  ///< its UWB anchors (ids as the planner's table)
   double uwb_sigma_m = 0.1;                ///< σ of each anchor's range noise
   double tag_height_m = 0.3;               ///< its tag's height (3-D anchors)
@@ -54,6 +72,22 @@ struct RobotAgentOptions {
  * A reservation for another robot, one older than the plan it drives (by
  * plan_id), one that does not convert, and one whose route does not pass
  * where the robot is are dropped with a warning on stderr; it keeps driving.
+ *
+ * The pass order: before its front enters the zone of a visit's station,
+ * every robot the visit names in after_robots must have left that zone. It
+ * judges that from the others' robot_state_t on RAIL_PLANNER_STATE (the
+ * zones their bodies reach into) and from their reservations (it listens to
+ * the channel of each robot it was told to wait for): robot X has left
+ * station S for this visit when its last state (fresh, or its FAULT while
+ * broken down) has it outside S's zone, and it was seen leaving S no earlier
+ * than its own planned t_out there on the visit that holds S just before
+ * this robot's (a robot is never ahead of its plan), or X's plan no longer
+ * passes S before this robot's visit. Until then its front stops at the
+ * zone's edge (sim::MotionModel::holdBefore), it says why on stderr (once
+ * per reason: no state yet, a stale state, its reservation unknown, still in
+ * the zone, not passed yet), and it drives on when the reason is gone. A
+ * robot it started hearing only after that planned t_out (it missed the
+ * exit) counts as gone once its state has it outside the zone (said once).
  */
 class RobotAgent {
  public:
@@ -88,14 +122,44 @@ class RobotAgent {
   int reservationsTaken() const { return taken_; }
   int reservationsDropped() const { return dropped_; }
 
+  /// @return the visit its front waits before for the pass order (nullopt: none)
+  std::optional<std::size_t> waitingBefore() const { return model_.heldBefore(); }
+  /// @return how many times it had to stop for the pass order so far
+  int passOrderWaits() const { return waits_; }
+
   /// The LCM handler of its reservation channel.
   void onReservation(const lcm::ReceiveBuffer* buffer, const std::string& channel, const reservation_t* msg);
+  /// The LCM handler of the others' states (the pass order).
+  void onState(const lcm::ReceiveBuffer* buffer, const std::string& channel, const robot_state_t* msg);
+  /// The LCM handler of the reservations of the robots it waits for.
+  void onPeerReservation(const lcm::ReceiveBuffer* buffer, const std::string& channel, const reservation_t* msg);
 
  private:
   double planNow() const { return clock_() - epoch_unix_s_; }
   void drop(const std::string& why);
   void publishState(int condition, double delay_s);
   void publishTdoa();
+  /// The reservation in the robot's clock (plan time 0 = when it started), or why not.
+  rail_planner_adapters::Expected<rail_planner_adapters::ReservedPlan> ownClock(const reservation_t& msg) const;
+  /// Sets the stop line of the pass order for now and subscribes to the
+  /// reservations of the robots it names.
+  void followPassOrder(double now);
+  /// Whether every robot visit k names has left its station; else why not.
+  bool passClear(std::size_t k, double now, std::string& why);
+
+  /// What it knows of another robot.
+  struct Peer {
+    std::optional<rail_planner::timing::Itinerary> plan;  ///< its latest reservation (our clock)
+    std::int64_t plan_id = -1;
+    bool subscribed = false;    ///< to its reservation channel
+    double first_heard = 0.0;   ///< plan time of its first state
+    double last_heard = 0.0;    ///< and of its last (our clock)
+    bool heard = false;
+    bool faulted = false;       ///< its last state said FAULT
+    bool placed = false;        ///< its last state stated a position
+    std::set<rail_planner::common::StationIndex> zones;            ///< its body reaches into, last known
+    std::map<rail_planner::common::StationIndex, double> left_at;  ///< when it was last seen leaving each zone
+  };
 
   const rail_planner::track::WorkshopConfig* workshop_;
   RobotAgentOptions options_;
@@ -117,6 +181,13 @@ class RobotAgent {
   double next_tdoa_ = 0.0;
   int taken_ = 0;
   int dropped_ = 0;
+
+  std::optional<double> delayed_at_;
+  std::vector<std::vector<rail_planner::common::RobotId>> pass_after_;  ///< of the plan it drives
+  std::map<rail_planner::common::RobotId, Peer> peers_;
+  std::string waiting_for_;        ///< the last reason it said it waits (empty: not waiting)
+  std::set<std::string> assumed_;  ///< the "missed its exit" notes said already
+  int waits_ = 0;
 };
 
 }  // namespace rail_planner_lcm

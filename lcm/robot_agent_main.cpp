@@ -1,6 +1,6 @@
 // rail_planner_robot: one simulated robot as its own process on LCM.
 //   rail_planner_robot --id N --config FILE --lcm-url URL [--fault-at T | --fault-after-departure T]
-//                      [--repair-after S] [--seed S] ...
+//                      [--repair-after S] [--delay-after-departure T --delay-for S] [--seed S] ...
 // Stops cleanly on SIGTERM or SIGINT (exit 0).
 #include <algorithm>
 #include <atomic>
@@ -41,6 +41,8 @@ int main(int argc, char** argv) {
   double fault_at = -1.0;
   double fault_after_departure = -1.0;
   double repair_after = -1.0;
+  double delay_after_departure = -1.0;
+  bool ignore_pass_order = false;
   std::int64_t seed = -1;
   double late_tolerance = -1.0;
   double duration = 0.0;
@@ -52,6 +54,14 @@ int main(int argc, char** argv) {
                  "or: break down this many seconds after it first sets off")
       ->excludes("--fault-at");
   app.add_option("--repair-after", repair_after, "repaired this many seconds after breaking down");
+  app.add_option("--delay-after-departure", delay_after_departure,
+                 "made late: stopped where it is this many seconds after it first sets off")
+      ->needs(app.add_option("--delay-for", options.delay_for_s, "for this many seconds (> 0)"));
+  app.add_option("--stale-after", options.stale_after_s,
+                 "another robot's state older than this (s) is stale (the pass order waits)")
+      ->capture_default_str();
+  app.add_flag("--ignore-pass-order", ignore_pass_order,
+               "enter stations without waiting for the robots the pass order names (to show what it prevents)");
   app.add_option("--seed", seed, "seed of the speed and UWB noise (default: the robot id)");
   app.add_option("--rate", options.state_rate_hz, "robot_state_t per second")->capture_default_str();
   app.add_option("--tdoa-rate", options.tdoa_rate_hz, "tdoa_cycle_t per second, 0: none")->capture_default_str();
@@ -75,6 +85,8 @@ int main(int argc, char** argv) {
     if (fault_at >= 0.0) options.fault_at_s = fault_at;
     if (fault_after_departure >= 0.0) options.fault_after_departure_s = fault_after_departure;
     if (repair_after >= 0.0) options.repair_after_s = repair_after;
+    if (delay_after_departure >= 0.0) options.delay_after_departure_s = delay_after_departure;
+    options.follow_pass_order = !ignore_pass_order;
     options.anchors = anchors_file.empty() ? rail_planner::sim::anchorsAroundTrack(workshop.track)
                                            : rail_planner::uwb::loadAnchorsCsv(anchors_file);
 

@@ -280,7 +280,31 @@ std::optional<std::string> MotionModel::setReservation(const timing::Itinerary& 
   itinerary_ = itinerary;
   route_ = std::move(route);
   s_ = *s;
+  hold_.reset();
   return std::nullopt;
+}
+
+std::optional<std::size_t> MotionModel::nextEntry() const {
+  if (!route_) return std::nullopt;
+  const double h = 0.5 * (kinematics_.station_zone_m + kinematics_.robot_length_m);
+  for (std::size_t i = 0; i < route_->visit_s_m.size(); ++i) {
+    if (s_ <= route_->visit_s_m[i] - h + kSamePoint_m) return i;
+  }
+  return std::nullopt;
+}
+
+bool MotionModel::atStopLine() const {
+  if (!hold_) return false;
+  const double h = 0.5 * (kinematics_.station_zone_m + kinematics_.robot_length_m);
+  return std::abs(s_ - (route_->visit_s_m[*hold_] - h)) <= 1e-6;
+}
+
+void MotionModel::holdBefore(std::optional<std::size_t> visit) {
+  if (visit && (!route_ || *visit >= route_->visit_s_m.size())) {
+    throw std::out_of_range("[MotionModel::holdBefore] visit " + std::to_string(*visit) +
+                            " is not a visit of the reservation");
+  }
+  hold_ = visit;
 }
 
 void MotionModel::advanceTo(Time t) {
@@ -317,9 +341,15 @@ void MotionModel::advanceTo(Time t) {
         remaining = 0.0;
       }
     }
-    // ...but never ahead of the plan (it enters no zone before its window).
-    const double planned = route_->at(t);
-    if (s_ < planned) s_ = std::min(s, planned);
+    // ...but never ahead of the plan (it enters no zone before its window),
+    // nor past a stop line.
+    double limit = route_->at(t);
+    if (hold_) {
+      const double h = 0.5 * (kinematics_.station_zone_m + kinematics_.robot_length_m);
+      const double line = route_->visit_s_m[*hold_] - h;
+      if (s_ <= line + kSamePoint_m) limit = std::min(limit, line);  // not past it already
+    }
+    if (s_ < limit) s_ = std::min(s, limit);
   }
   speed_ = (s_ - s_before) / dt;
   time_ = t;

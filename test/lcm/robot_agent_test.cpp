@@ -5,7 +5,9 @@
 #include "robot_agent.hpp"
 
 #include <cmath>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -234,6 +236,136 @@ TEST_F(RobotAgentTest, ItCanBreakDownSoLongAfterItSetsOff) {
   EXPECT_EQ(faults[0].position.kind, rail_planner_adapters::RailPosition::Kind::OnSegment);
 }
 
+/// Robot 8 of the small workshop as the test sends it: it holds 20 from
+/// plan time 0 and then drives to 40; robot 7's plan 5 (10 → 20) is to enter
+/// 20 after it (after_robots {8} at 20).
+class PassOrderTest : public RobotAgentTest {
+ protected:
+  PassOrderTest() {
+    options.motion.speed_noise = 0.0;
+    options.tdoa_rate_hz = 0.0;
+    leader.itinerary = rp::coordination::test::timed(workshop.track, workshop.kinematics, 8, {1, 3}, 20.0);
+    leader.itinerary.visits.front().t_in = 0.0;
+    leader.plan_id = 3;
+    follower = plan(5, 15.0);
+    follower.pass_after = {{}, {8}};
+  }
+
+  /// Robot 8's state at unix time t: at 20, or `offset` m out towards 40.
+  void leaderState(double t, std::optional<double> offset) {
+    RobotReport report;
+    report.robot = 8;
+    report.time = t - kPlannerEpoch;
+    if (offset) {
+      report.position.kind = rail_planner_adapters::RailPosition::Kind::OnSegment;
+      report.position.segment = *workshop.track.findSegment(1, 3);
+      report.position.from = 1;
+      report.position.to = 3;
+      report.position.offset_m = *offset;
+    } else {
+      report.position.kind = rail_planner_adapters::RailPosition::Kind::AtStation;
+      report.position.station = 1;
+    }
+    const auto msg = toLcm(report, workshop.track, kPlannerEpoch);
+    ASSERT_TRUE(msg) << msg.error();
+    ASSERT_EQ(lcm.publish(kRobotStateChannel, &*msg), 0);
+  }
+
+  /// Runs the agent until `until` in 50 ms steps, robot 8 reporting as `where` says (nothing: silent).
+  template <typename Where>
+  void runWithLeader(RobotAgent& agent, double until, Where where) {
+    while (now < until - 1e-9) {
+      now = kStart + 0.05 * ++steps;
+      if (const auto w = where(now)) leaderState(now, *w);
+      drain(lcm);
+      agent.step();
+      drain(lcm);
+      arcs.emplace_back(now, agent.state().arc_length_m);
+    }
+  }
+
+  rail_planner_adapters::ReservedPlan leader;
+  rail_planner_adapters::ReservedPlan follower;
+  std::vector<std::pair<double, double>> arcs;  ///< robot 7's centre, metres past 10, by unix time
+};
+
+// Its front would touch 20's zone at 2014.55 (centre h = 0.45 m before 20);
+// robot 8, planned to leave 20 by 2010.5, is still there until 2018, and
+// silent for a while in between: robot 7 stops at the zone's edge until 8
+// is seen out of it, then drives on.
+TEST_F(PassOrderTest, ItEntersAStationOnlyAfterThoseBeforeItThereHaveLeft) {
+  const double leader_out = leader.itinerary.visits.front().t_out + kPlannerEpoch;
+  ASSERT_LT(leader_out, 2014.0);
+  RobotAgent agent(workshop, options, lcm, clock);
+  const reservation_t leader_msg = toLcm(leader, workshop.track, kPlannerEpoch, 1999000000).value();
+  ASSERT_EQ(lcm.publish(reservationChannel(8), &leader_msg), 0);
+  send(follower);
+  ASSERT_EQ(agent.planId(), 5);
+  // At 20 (late), silent from 2012 to 2016 (stale), at 20 again, out at 2018.
+  const auto where = [](double t) -> std::optional<std::optional<double>> {
+    if (t >= 2012.0 && t < 2016.0) return std::nullopt;
+    if (t < 2018.0) return std::optional<double>{};
+    return std::optional<double>{1.0 + (t - 2018.0)};
+  };
+  runWithLeader(agent, 2013.0, where);
+  ASSERT_EQ(lcm.publish(reservationChannel(8), &leader_msg), 0);  // republished: the agent listens by now
+  runWithLeader(agent, 2015.0, where);
+  EXPECT_EQ(agent.waitingBefore(), std::optional<std::size_t>(1));  // the stale state
+  runWithLeader(agent, 2017.0, where);
+  EXPECT_EQ(agent.waitingBefore(), std::optional<std::size_t>(1));  // 8 in the zone
+  runWithLeader(agent, 2021.0, where);
+  EXPECT_FALSE(agent.waitingBefore());
+  EXPECT_EQ(agent.passOrderWaits(), 1);
+  for (const auto& [t, s] : arcs) {
+    if (t < 2018.0) {
+      EXPECT_LE(s, 9.55 + 1e-9) << t;  // its front never in 20's zone while 8 may be there
+    }
+  }
+  EXPECT_NEAR(arcs[static_cast<std::size_t>((2016.0 - kStart) / 0.05)].second, 9.55, 1e-6);
+  EXPECT_TRUE(agent.state().arrived);  // on once 8 had left
+  // Its states say where it waited: the centre 0.45 m before 20, on 10 — 20.
+  bool waited_on_segment = false;
+  for (const auto& r : reports()) {
+    const double t = r.time + kPlannerEpoch;
+    if (r.robot == 7 && t > 2015.0 && t < 2018.0) {
+      EXPECT_NEAR(along(r), 9.55, 1e-6) << t;
+      waited_on_segment = true;
+    }
+  }
+  EXPECT_TRUE(waited_on_segment);
+}
+
+TEST_F(PassOrderTest, WithoutTheOrderItDrivesIntoTheZoneOfARobotStillThere) {
+  options.follow_pass_order = false;
+  RobotAgent agent(workshop, options, lcm, clock);
+  const reservation_t leader_msg = toLcm(leader, workshop.track, kPlannerEpoch, 1999000000).value();
+  ASSERT_EQ(lcm.publish(reservationChannel(8), &leader_msg), 0);
+  send(follower);
+  runWithLeader(agent, 2017.0, [](double) { return std::optional<std::optional<double>>{std::optional<double>{}}; });
+  EXPECT_GT(agent.state().arc_length_m, 9.55);
+  EXPECT_EQ(agent.passOrderWaits(), 0);
+}
+
+TEST_F(PassOrderTest, ARobotNeverHeardOfIsWaitedFor) {
+  RobotAgent agent(workshop, options, lcm, clock);
+  send(follower);
+  runWithLeader(agent, 2017.0, [](double) { return std::optional<std::optional<double>>{}; });
+  EXPECT_NEAR(agent.state().arc_length_m, 9.55, 1e-6);
+  EXPECT_EQ(agent.waitingBefore(), std::optional<std::size_t>(1));
+}
+
+TEST_F(PassOrderTest, ItCanBeMadeLateAfterItSetsOff) {
+  options.delay_after_departure_s = 2.0;  // it sets off at 2005: stopped at 2007, 2 m out, for 3 s
+  options.delay_for_s = 3.0;
+  RobotAgent agent(workshop, options, lcm, clock);
+  send(plan(5, 15.0));
+  runUntil(agent, 2009.0);
+  EXPECT_NEAR(agent.state().arc_length_m, 2.0, 0.051);
+  EXPECT_EQ(agent.state().mode, rp::sim::MotionMode::Delayed);
+  runUntil(agent, 2012.0);
+  EXPECT_NEAR(agent.state().arc_length_m, 4.0, 0.051);  // on again from 2010, 3 s behind
+}
+
 TEST_F(RobotAgentTest, BadOptionsAreRefused) {
   options.robot = 99;
   EXPECT_THROW(RobotAgent(workshop, options, lcm, clock), std::invalid_argument);
@@ -245,6 +377,12 @@ TEST_F(RobotAgentTest, BadOptionsAreRefused) {
   EXPECT_THROW(RobotAgent(workshop, options, lcm, clock), std::invalid_argument);
   options.fault_at_s = 1.0;
   options.fault_after_departure_s = 1.0;  // one or the other
+  EXPECT_THROW(RobotAgent(workshop, options, lcm, clock), std::invalid_argument);
+  options.fault_after_departure_s.reset();
+  options.delay_after_departure_s = 1.0;  // a delay needs a duration
+  EXPECT_THROW(RobotAgent(workshop, options, lcm, clock), std::invalid_argument);
+  options.delay_for_s = 2.0;
+  options.stale_after_s = 0.0;
   EXPECT_THROW(RobotAgent(workshop, options, lcm, clock), std::invalid_argument);
 }
 

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "coordination/fixtures.hpp"
@@ -135,6 +136,55 @@ TEST_F(MotionModelTest, ADelayStopsItAndMakesItLate) {
   robot.advanceTo(19.0);
   EXPECT_TRUE(robot.state().arrived);
   EXPECT_EQ(robot.state().delay_s, 0.0);  // parked at its goal: on plan
+}
+
+TEST_F(MotionModelTest, AStopLineHoldsItsFrontAtAZoneUntilLifted) {
+  MotionModel robot(map, k, 0, 0.0);
+  EXPECT_FALSE(robot.nextEntry());  // no reservation
+  EXPECT_THROW(robot.holdBefore(0), std::out_of_range);
+  ASSERT_FALSE(robot.setReservation(plan, 0.0));
+  EXPECT_EQ(robot.nextEntry(), std::optional<std::size_t>(1));  // in 0's zone; 1's is next
+  EXPECT_THROW(robot.holdBefore(4), std::out_of_range);
+  // Stopped with its front at 2's zone: its centre h = 1.5 m before 2 (10 m).
+  robot.holdBefore(2);
+  EXPECT_EQ(robot.heldBefore(), std::optional<std::size_t>(2));
+  EXPECT_FALSE(robot.atStopLine());
+  robot.advanceTo(11.0);
+  robot.advanceTo(12.0);
+  MotionState s = robot.state();
+  EXPECT_DOUBLE_EQ(s.arc_length_m, 8.5);
+  EXPECT_TRUE(robot.atStopLine());
+  EXPECT_EQ(s.mode, MotionMode::Waiting);
+  EXPECT_EQ(s.speed_mps, 0.0);
+  EXPECT_EQ(robot.nextEntry(), std::optional<std::size_t>(2));
+  EXPECT_TRUE(s.late);  // the plan had it there at 8.5 s
+  // Lifted at 12 s: on at the planned speeds, 3.5 s behind, at 3 at 18.5 s.
+  robot.holdBefore(std::nullopt);
+  robot.advanceTo(13.0);
+  EXPECT_DOUBLE_EQ(robot.state().arc_length_m, 9.5);
+  EXPECT_EQ(robot.nextEntry(), std::optional<std::size_t>(3));
+  // A line at a zone it has entered already stops nothing.
+  robot.holdBefore(2);
+  EXPECT_FALSE(robot.atStopLine());
+  robot.advanceTo(14.0);
+  EXPECT_DOUBLE_EQ(robot.state().arc_length_m, 10.5);
+  robot.advanceTo(18.4);
+  EXPECT_FALSE(robot.state().arrived);
+  robot.advanceTo(18.5);
+  EXPECT_TRUE(robot.state().arrived);
+  EXPECT_FALSE(robot.nextEntry());
+}
+
+TEST_F(MotionModelTest, ANewReservationLiftsTheStopLine) {
+  MotionModel robot(map, k, 0, 0.0);
+  ASSERT_FALSE(robot.setReservation(plan, 0.0));
+  robot.holdBefore(1);
+  robot.advanceTo(5.0);
+  EXPECT_DOUBLE_EQ(robot.state().arc_length_m, 3.5);
+  ASSERT_FALSE(robot.setReservation(plan, 5.0));  // the same plan again, as a republish with a new id
+  EXPECT_FALSE(robot.heldBefore());
+  robot.advanceTo(7.0);
+  EXPECT_DOUBLE_EQ(robot.state().arc_length_m, 5.5);
 }
 
 TEST_F(MotionModelTest, ALateRobotCatchesUpOnlyByCuttingAWaitShort) {

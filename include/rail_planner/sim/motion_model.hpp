@@ -168,6 +168,29 @@ class MotionModel {
    */
   void repair(common::Time t);
 
+  /**
+   * The first visit of its reservation whose station zone its front has not
+   * entered yet (its centre is at least h = (L_n + L_a) / 2 before the station).
+   * @return the visit's index, or nullopt without a reservation or once it
+   *         has entered every zone of its route
+   */
+  std::optional<std::size_t> nextEntry() const;
+
+  /**
+   * A stop line (the pass order: a robot enters a station only after its
+   * predecessors there have left): from now on its front stops at the zone
+   * of visit `visit` of its reservation (its centre h before the station)
+   * until the stop line is moved or lifted. A line at a zone its front has
+   * entered already stops nothing. A new reservation lifts it.
+   * @param visit the visit's index, or nullopt: no stop line
+   * @throw std::out_of_range on an index beyond the reservation's visits (or any without one)
+   */
+  void holdBefore(std::optional<std::size_t> visit);
+  /// @return the visit of the stop line (nullopt: none)
+  std::optional<std::size_t> heldBefore() const { return hold_; }
+  /// @return whether its front is at the stop line (stopped there, or about to be)
+  bool atStopLine() const;
+
   /// @return where it is now and how it does against its reservation
   MotionState state() const;
 
@@ -232,6 +255,7 @@ class MotionModel {
   double speed_ = 0.0;
   bool faulted_ = false;
   common::Time delayed_until_ = -common::kInfiniteTime;
+  std::optional<std::size_t> hold_;  ///< the visit whose zone its front stops before
 };
 
 }  // namespace rail_planner::sim
