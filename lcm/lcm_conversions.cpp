@@ -174,6 +174,15 @@ Expected<reservation_t> toLcm(const ReservedPlan& plan, const rail_planner::trac
   return msg;
 }
 
+std::vector<Expected<reservation_t>> toLcm(std::vector<ReservedPlan> fleet, const rail_planner::track::TrackMap& map,
+                                          double epoch_unix_s, std::int64_t issued_utime) {
+  rail_planner_adapters::setPassOrder(fleet);
+  std::vector<Expected<reservation_t>> out;
+  out.reserve(fleet.size());
+  for (const ReservedPlan& plan : fleet) out.push_back(toLcm(plan, map, epoch_unix_s, issued_utime));
+  return out;
+}
+
 // ------------------------------------------------------------- tdoa_cycle_t --
 
 Expected<RobotTdoaCycle> fromLcm(const tdoa_cycle_t& msg, const rail_planner::uwb::AnchorTable& anchors,

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "rail_planner/common/types.hpp"
 #include "rail_planner/track/track_map.hpp"
@@ -79,6 +80,21 @@ Expected<ReservedPlan> fromLcm(const reservation_t& msg, const rail_planner::tra
 ///         beyond int64, a time out of range)
 Expected<reservation_t> toLcm(const ReservedPlan& plan, const rail_planner::track::TrackMap& map,
                               double epoch_unix_s, std::int64_t issued_utime);
+
+/**
+ * The messages of a whole fleet's reservations, one per plan in its order
+ * (each to its robot's channel), with the fleet's pass order in the visits'
+ * after_robots: per visit, the robot that holds that station last before it
+ * (rail_planner_adapters::setPassOrder over the plans' itineraries; the
+ * plans' own pass_after is replaced).
+ * @param fleet every robot's plan
+ * @param map the track (station ids)
+ * @param epoch_unix_s the plan epoch
+ * @param issued_utime when they are issued
+ * @return per plan the message, or why not (as toLcm of one plan)
+ */
+std::vector<Expected<reservation_t>> toLcm(std::vector<ReservedPlan> fleet, const rail_planner::track::TrackMap& map,
+                                          double epoch_unix_s, std::int64_t issued_utime);
 
 /// A TDOA cycle from RAIL_PLANNER_TDOA.
 /// @param msg the message

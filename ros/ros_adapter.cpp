@@ -262,8 +262,15 @@ void RosAdapter::publishPlans() {
   const ros::Time stamp = ros::Time::now();
   std::vector<ReservedPlan> all;
   for (const RobotId robot : session_.coordinator().robots()) {
+    const auto last = published_.find(robot);
+    all.push_back(reservedPlan(session_, robot, last == published_.end() ? 0 : last->second.plan_id));
+  }
+  // The pass order (issue 15): part of each plan, so a robot whose order
+  // changed gets its plan again with a new plan_id.
+  rail_planner_adapters::setPassOrder(all);
+  for (ReservedPlan& plan : all) {
+    const RobotId robot = plan.itinerary.robot;
     auto last = published_.find(robot);
-    ReservedPlan plan = reservedPlan(session_, robot, last == published_.end() ? 0 : last->second.plan_id);
     const bool changed = last == published_.end() || !samePlan(plan, last->second);
     if (changed) {
       if (last != published_.end()) ++plan.plan_id;
@@ -281,7 +288,6 @@ void RosAdapter::publishPlans() {
       }
       published_[robot] = plan;
     }
-    all.push_back(std::move(plan));
   }
   const auto msg = toRos(all, session_.map(), epoch(), stamp, settings_.frame_id);
   if (msg) {

@@ -82,7 +82,7 @@ bool samePlan(const ReservedPlan& a, const ReservedPlan& b) {
     const auto& y = b.itinerary.visits[i];
     if (x.station != y.station || x.t_in != y.t_in || x.t_out != y.t_out) return false;
   }
-  return true;
+  return a.pass_after == b.pass_after;
 }
 
 Expected<geometry_msgs::PoseWithCovarianceStamped> poseOfFix(const rp::uwb::SolverResult& fix, rp::common::Time t,

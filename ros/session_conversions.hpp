@@ -56,8 +56,8 @@ rail_planner_adapters::Expected<std::vector<rail_planner::planning::Request>> pa
 rail_planner_adapters::ReservedPlan reservedPlan(const rail_planner::session::FleetSession& session,
                                                  rail_planner::common::RobotId robot, std::uint64_t plan_id);
 
-/// Whether two plans reserve the same: robot, priority, status, strategy and
-/// every visit's station and times (plan_id and valid_until aside).
+/// Whether two plans reserve the same: robot, priority, status, strategy,
+/// every visit's station and times, and the pass order (plan_id and valid_until aside).
 bool samePlan(const rail_planner_adapters::ReservedPlan& a, const rail_planner_adapters::ReservedPlan& b);
 
 /**

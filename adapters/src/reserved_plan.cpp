@@ -4,6 +4,7 @@
 #include <string>
 
 #include "internal/checks.hpp"
+#include "rail_planner/timing/pass_order.hpp"
 
 namespace rail_planner_adapters {
 
@@ -134,6 +135,34 @@ Expected<ReservedPlan> toReservedPlan(const ReservedPlanFields& fields, const ra
   }
   itinerary.departure = itinerary.visits.front().t_out;
   return plan;
+}
+
+std::vector<std::vector<std::vector<rail_planner::common::RobotId>>> passAfter(
+    const std::vector<rail_planner::timing::Itinerary>& itineraries) {
+  const auto order = rail_planner::timing::stationPassOrder(itineraries);
+  std::vector<std::vector<std::vector<rail_planner::common::RobotId>>> out(itineraries.size());
+  for (std::size_t i = 0; i < itineraries.size(); ++i) {
+    out[i].resize(order[i].size());
+    for (std::size_t v = 0; v < order[i].size(); ++v) {
+      if (!order[i][v]) continue;
+      const auto before = itineraries[order[i][v]->itinerary].robot;
+      if (before != itineraries[i].robot) out[i][v].push_back(before);
+    }
+  }
+  return out;
+}
+
+void setPassOrder(std::vector<ReservedPlan>& plans) {
+  std::vector<rail_planner::timing::Itinerary> itineraries;
+  itineraries.reserve(plans.size());
+  for (const ReservedPlan& plan : plans) itineraries.push_back(plan.itinerary);
+  auto after = passAfter(itineraries);
+  for (std::size_t i = 0; i < plans.size(); ++i) {
+    // A plan whose visits name nobody carries none (as a message reads back).
+    bool any = false;
+    for (const auto& robots : after[i]) any = any || !robots.empty();
+    plans[i].pass_after = any ? std::move(after[i]) : std::vector<std::vector<rail_planner::common::RobotId>>{};
+  }
 }
 
 Expected<ReservedPlanFields> toFields(const ReservedPlan& plan, const rail_planner::track::TrackMap& map) {

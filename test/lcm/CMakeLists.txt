@@ -92,6 +92,12 @@ add_test(NAME lcm_fleet_run
           ${CMAKE_CURRENT_SOURCE_DIR}/fleet_run.sh $<TARGET_FILE:rail_planner_robot> $<TARGET_FILE:lcm_fleet_check>
           ${PROJECT_SOURCE_DIR}/config/workshop_demo.yaml ${CMAKE_CURRENT_SOURCE_DIR}/fleet_requests.yaml)
 set_tests_properties(lcm_fleet_run PROPERTIES LABELS "netns" TIMEOUT 150)
+# The same robots, robot 2 made late instead: its followers wait for it by the pass order, with no re-plan.
+add_test(NAME lcm_pass_order_run
+  COMMAND ${PROJECT_SOURCE_DIR}/test/netns_run.sh --timeout 110 --
+          ${CMAKE_CURRENT_SOURCE_DIR}/fleet_run.sh $<TARGET_FILE:rail_planner_robot> $<TARGET_FILE:lcm_fleet_check>
+          ${PROJECT_SOURCE_DIR}/config/workshop_demo.yaml ${CMAKE_CURRENT_SOURCE_DIR}/fleet_requests.yaml late)
+set_tests_properties(lcm_pass_order_run PROPERTIES LABELS "netns" TIMEOUT 150)
 
 # The real node, the bridge and robot agents as processes under a real master
 # on udpm://, one robot breaking down between two stations; a listener on LCM

@@ -26,7 +26,11 @@ TEST(BridgeConversions, TheMessageEpochIsItsEarliestWholeSecond) {
 
 TEST(BridgeConversions, ReservedPathsBecomeOneReservationPerRobot) {
   const auto& workshop = rail_planner_adapters::test::demoWorkshop();
-  const auto fleet = rail_planner_adapters::test::demoFleet();
+  auto fleet = rail_planner_adapters::test::demoFleet();
+  rail_planner_adapters::setPassOrder(fleet.plans);  // as the node publishes them: carried to the robots
+  std::size_t ordered = 0;
+  for (const auto& plan : fleet.plans) ordered += plan.pass_after.empty() ? 0 : 1;
+  ASSERT_GE(ordered, 3u);
   auto paths = rail_planner_ros::toRos(fleet.plans, workshop.track, kEpoch, ros::Time(kEpoch + 41.0), "map");
   ASSERT_TRUE(paths) << paths.error();
   auto msg = *paths;

@@ -1,6 +1,8 @@
 // The LCM types <-> the core's types, both directions (no sockets).
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -88,6 +90,52 @@ TEST(ReservationConversionTest, ACoordinatedFleetRoundTripsToTheMicrosecond) {
   const auto report = rp::validation::validate(workshop.track, workshop.kinematics,
                                                rail_planner_adapters::test::itinerariesOf(back), fleet.closures, options);
   EXPECT_TRUE(report.ok()) << report.summary();
+}
+
+// The fleet's messages carry the pass order: each visit names the robot that
+// holds its station last before it (checked by brute force over the windows).
+TEST(ReservationConversionTest, AFleetsReservationsCarryThePassOrder) {
+  const auto& workshop = rail_planner_adapters::test::demoWorkshop();
+  const auto fleet = rail_planner_adapters::test::demoFleet();
+  for (const auto& plan : fleet.plans) ASSERT_TRUE(plan.pass_after.empty());
+  const auto msgs = toLcm(fleet.plans, workshop.track, kEpoch, kEpochUtime + 41000000);
+  ASSERT_EQ(msgs.size(), fleet.plans.size());
+  int named = 0;
+  for (std::size_t i = 0; i < msgs.size(); ++i) {
+    ASSERT_TRUE(msgs[i]) << msgs[i].error();
+    const auto& mine = fleet.plans[i].itinerary;
+    ASSERT_EQ(msgs[i]->robot_id, mine.robot);
+    for (std::size_t k = 0; k < mine.visits.size(); ++k) {
+      const auto& visit = mine.visits[k];
+      const auto& msg_visit = msgs[i]->visits[k];
+      EXPECT_EQ(msg_visit.num_after, static_cast<std::int32_t>(msg_visit.after_robots.size()));
+      // Who holds the station last before this visit, by t_in.
+      std::optional<rp::common::RobotId> last;
+      double last_t_in = -rp::common::kInfiniteTime;
+      for (const auto& other : fleet.plans) {
+        for (const auto& v : other.itinerary.visits) {
+          if (v.station == visit.station && v.t_in < visit.t_in && v.t_in > last_t_in) {
+            last = other.itinerary.robot;
+            last_t_in = v.t_in;
+          }
+        }
+      }
+      if (last && *last != mine.robot) {
+        EXPECT_EQ(msg_visit.after_robots, (std::vector<std::int64_t>{*last})) << "robot " << mine.robot << " visit " << k;
+        ++named;
+      } else {
+        EXPECT_TRUE(msg_visit.after_robots.empty()) << "robot " << mine.robot << " visit " << k;
+      }
+    }
+    // And back: the robot reads the same order.
+    const auto back = fromLcm(*msgs[i], workshop.track, kEpoch);
+    ASSERT_TRUE(back) << back.error();
+    for (std::size_t k = 0; k < back->pass_after.size(); ++k) {
+      EXPECT_EQ(back->pass_after[k], std::vector<rp::common::RobotId>(msgs[i]->visits[k].after_robots.begin(),
+                                                                    msgs[i]->visits[k].after_robots.end()));
+    }
+  }
+  EXPECT_GT(named, 5) << "the demo fleet shares stations: the order must name robots";
 }
 
 TEST(ReservationConversionTest, CountsMustMatchTheArrays) {

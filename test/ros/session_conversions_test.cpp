@@ -98,11 +98,14 @@ TEST(SessionConversionsTest, TheFleetParkedAtHomeAndItsReservations) {
   EXPECT_EQ(plan.itinerary.visits[0].t_out, rp::common::kInfiniteTime);
   EXPECT_THROW(reservedPlan(session, 99, 0), std::invalid_argument);
 
-  // samePlan ignores plan_id and valid_until, not the visits.
+  // samePlan ignores plan_id and valid_until, not the visits nor the pass order.
   auto other = plan;
   other.plan_id = 9;
   other.valid_until = 1e3;
   EXPECT_TRUE(samePlan(plan, other));
+  other.pass_after = {{7}};
+  EXPECT_FALSE(samePlan(plan, other));
+  other.pass_after.clear();
   other.itinerary.visits[0].t_in += 1e-9;
   EXPECT_FALSE(samePlan(plan, other));
   ASSERT_TRUE(session.robotFault(8, 6.0));

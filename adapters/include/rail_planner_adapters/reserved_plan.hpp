@@ -54,6 +54,23 @@ struct ReservedPlanFields {
   rail_planner::common::Time valid_until = rail_planner::common::kInfiniteTime;
 };
 
+/**
+ * The pass order of a fleet plan as the messages carry it
+ * (timing::stationPassOrder): per itinerary, per visit, the robot whose
+ * visit holds that station last before this one; none where nobody held it
+ * before or the robot itself did (its own earlier pass, which it has made
+ * by then anyway).
+ * @param itineraries the fleet's itineraries (every robot the plan holds)
+ * @return per itinerary, per visit, the robots to wait for (0 or 1 of them)
+ */
+std::vector<std::vector<std::vector<rail_planner::common::RobotId>>> passAfter(
+    const std::vector<rail_planner::timing::Itinerary>& itineraries);
+
+/// Sets every plan's pass_after from the fleet's itineraries (passAfter());
+/// empty for a plan whose visits name nobody (as a message without any reads back).
+/// @param plans the whole fleet's plans
+void setPassOrder(std::vector<ReservedPlan>& plans);
+
 /// The wire code of a status / strategy (wire_codes.hpp).
 int statusCode(rail_planner::coordination::RobotStatus status);
 int strategyCode(rail_planner::coordination::Strategy strategy);
