@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The live fleet as a user runs it, inside the network namespace
 # test/netns_run.sh makes: a real master (roscore), the node (rosrun
-# rail_planner node), the LCM bridge and three robot agents
-# (rail_planner_robot, one process each) on udpm://, tasks sent on the
+# rail_planner node), the LCM bridge and a robot agent for every robot of
+# the fleet (rail_planner_robot, one process each; three of them are tasked,
+# the parked ones move when the node moves them out of the way, and the
+# tasked ones wait for them by the pass order) on udpm://, tasks sent on the
 # node's add_task service (one rospy client); robot 2 breaks down 2.5 s after it sets off
 # (on the segment 579 -> 580, which robot 5's route takes after it) and is
 # repaired 12 s later. lcm_node_fleet_check listens on LCM and judges what the
@@ -75,7 +77,8 @@ timeout 30 bash -c 'until grep -q "checker: listening" "$0"; do sleep 0.1; done'
   fail "the checker did not start"
 
 agent_pids=()
-for id in 1 2 5; do
+fleet=(1 2 3 4 5 6)
+for id in "${fleet[@]}"; do
   extra=()
   if [ "$id" = 2 ]; then extra=(--fault-after-departure 2.5 --repair-after 12); fi
   setsid rosrun rail_planner rail_planner_robot --id "$id" --config "$config" --lcm-url "$url" --rate 20 \
@@ -84,7 +87,7 @@ for id in 1 2 5; do
   pids+=($!)
 done
 # Until every agent drives its first reservation (the fleet parked at home).
-for id in 1 2 5; do
+for id in "${fleet[@]}"; do
   timeout 60 bash -c 'until grep -q "drives plan" "$0"; do sleep 0.2; done' "$work/robot$id.log" ||
     fail "robot $id got no reservation"
 done

@@ -97,8 +97,18 @@ TEST(NodeBadInputTest, EveryMalformedInputIsWarnedAboutAndChangesNothing) {
   ASSERT_TRUE(client.addTask(task(2, 579, 152, 2)).ok);
   const auto fault = client.reportFault(6);
   ASSERT_TRUE(fault.ok) << fault.error;
-  ASSERT_TRUE(spinUntil([&] { return client.paths(1).size() == 2 && client.paths(2).size() == 2 &&
-                                     client.paths(6).size() == 2; }, 30.0));
+  // (Each event may publish a robot more than once over the three: a robot
+  // whose pass order changes when another is planned gets its plan again.)
+  ASSERT_TRUE(spinUntil(
+      [&] {
+        const auto& one = client.paths(1);
+        const auto& two = client.paths(2);
+        const auto& six = client.paths(6);
+        return !one.empty() && one.back().visits.back().station == 1127 && !two.empty() &&
+               two.back().visits.back().station == 152 && !six.empty() &&
+               six.back().status == rail_planner::ReservedPath::FAULTED;
+      },
+      30.0));
   spinUntil([] { return false; }, 0.5);
   std::map<rp::common::RobotId, std::size_t> counts;
   for (const auto robot : kFleet) counts[robot] = client.paths(robot).size();
