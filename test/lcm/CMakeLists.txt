@@ -107,8 +107,8 @@ if(TARGET rail_planner_lcm_bridge_node AND TARGET rail_planner_node)
   target_link_libraries(lcm_node_fleet_check PRIVATE rail_planner::lcm_bridge rail_planner::core GTest::gtest)
   rail_planner_set_warnings(lcm_node_fleet_check)
   add_test(NAME ros_node_fleet_run
-    COMMAND ${PROJECT_SOURCE_DIR}/test/netns_run.sh --timeout 280 --
+    COMMAND ${PROJECT_SOURCE_DIR}/test/netns_run.sh --timeout 330 --
             ${CMAKE_CURRENT_SOURCE_DIR}/node_fleet_run.sh ${CATKIN_DEVEL_PREFIX}
             $<TARGET_FILE:lcm_node_fleet_check> ${PROJECT_SOURCE_DIR}/config/workshop_demo.yaml)
-  set_tests_properties(ros_node_fleet_run PROPERTIES LABELS "netns;ros" TIMEOUT 300)
+  set_tests_properties(ros_node_fleet_run PROPERTIES LABELS "netns;ros" TIMEOUT 360)
 endif()

@@ -46,7 +46,7 @@ struct Task {
 std::string g_url, g_config;
 RobotId g_faulted = 0;
 std::vector<Task> g_tasks;
-constexpr double kGiveUpS = 150.0;
+constexpr double kGiveUpS = 210.0;  // 131 s seen at a load of 11 with the six agents
 
 double unixNow() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();

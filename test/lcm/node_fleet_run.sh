@@ -113,7 +113,7 @@ PY
 cat "$work/tasks.log"
 
 status=0
-timeout 200 tail --pid="$check_pid" -f /dev/null || fail "the checker did not finish"
+timeout 260 tail --pid="$check_pid" -f /dev/null || fail "the checker did not finish"
 wait "$check_pid" || status=$?
 
 for pid in "$node_pid" "$bridge_pid" "${agent_pids[@]}"; do
