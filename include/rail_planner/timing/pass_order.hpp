@@ -4,7 +4,10 @@
 #include <optional>
 #include <vector>
 
+#include "rail_planner/common/types.hpp"
 #include "rail_planner/timing/itinerary.hpp"
+#include "rail_planner/timing/window_model.hpp"
+#include "rail_planner/track/track_map.hpp"
 
 namespace rail_planner::timing {
 
@@ -32,5 +35,35 @@ struct StationPredecessor {
  */
 std::vector<std::vector<std::optional<StationPredecessor>>> stationPassOrder(
     const std::vector<Itinerary>& itineraries);
+
+/// One traversal of a segment: itinerary `itinerary` drives from its visit
+/// `visit` to the next.
+struct SegmentTraversal {
+  std::size_t itinerary = 0;
+  std::size_t visit = 0;
+};
+
+/// The traversals of one segment, in entry order (the front leaving the zone
+/// it comes from: t_out − L_a / v of that pass), both directions together.
+struct SegmentPasses {
+  common::SegmentIndex segment = common::kNoSegment;
+  std::vector<SegmentTraversal> traversals;
+};
+
+/**
+ * The segment pass order of timed itineraries: per segment driven, who
+ * drives it in which order (the other half of the execution contract with
+ * stationPassOrder(): in the same direction a robot enters after, and leaves
+ * after, the one before it; against the direction only once it is off).
+ * @param map the track
+ * @param model the window terms (the body lags of the passes)
+ * @param itineraries consecutive visits joined by segments
+ * @param until only traversals into a visit entered by then (a horizon's end)
+ * @return the segments driven (ascending), each with its traversals
+ * @throw std::invalid_argument when consecutive visits are not joined
+ */
+std::vector<SegmentPasses> segmentPassOrder(const track::TrackMap& map, const WindowModel& model,
+                                            const std::vector<Itinerary>& itineraries,
+                                            common::Time until = common::kInfiniteTime);
 
 }  // namespace rail_planner::timing
