@@ -149,6 +149,19 @@ void printFallback(std::ostream& out, const coordination::FallbackFigures& f) {
   out << '\n';
 }
 
+/// A late event's choice (issue 15 item 4): follow the pass order, or wait and replan.
+void printLateChoice(std::ostream& out, const coordination::LateChoice& late) {
+  if (!late.compared) return;
+  out << "  late: " << (late.followed_order ? "followed the pass order" : "wait and replan (the rule)");
+  if (!late.order_feasible) {
+    out << "; the order could not be followed (" << late.order_reason << ")\n";
+    return;
+  }
+  out << "; sum of arrivals over the " << late.robots << " robots either changes: order " << fixed(late.order_arrivals)
+      << " s (" << late.order_changed << " robots), rule " << fixed(late.rule_arrivals) << " s ("
+      << late.rule_changed << " robots)\n";
+}
+
 void printDecision(std::ostream& out, const session::FleetSession& session, const session::ScenarioRun& run,
                    const Decision& d) {
   const Coordinator& c = session.coordinator();
@@ -286,7 +299,9 @@ void runPlan(const PlanArgs& args) {
     printConflicts(out, map, result.conflicts_before, args.list_conflicts);
     for (const auto& change : result.changes) {
       out << "  " << session::robotName(session, run, change.robot) << ": " << coordination::toString(change.what);
-      if (change.decision) out << " (" << coordination::toString(change.strategy) << ")";
+      if (change.decision || change.strategy == coordination::Strategy::FollowOrder) {
+        out << " (" << coordination::toString(change.strategy) << ")";
+      }
       out << " - " << change.why;
       if (std::isfinite(change.arrival_before) || std::isfinite(change.arrival_after)) {
         out << "; arrival " << fixed(change.arrival_before) << " -> " << fixed(change.arrival_after) << " s";
@@ -297,6 +312,7 @@ void runPlan(const PlanArgs& args) {
       if (change.decision) printDecision(out, session, run, *change.decision);
     }
     printFallback(out, result.fallback);
+    printLateChoice(out, result.late);
     out << "  unchanged: " << at_event.size() - result.changes.size()
         << " robots keep their itineraries\n";
   }

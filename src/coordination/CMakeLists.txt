@@ -9,6 +9,7 @@ target_sources(rail_planner_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/internal/coordination_rule.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/internal/event_messages.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/internal/fleet_state.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/internal/follow_order.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/internal/itinerary_spans.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/internal/knots.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/internal/cascade_joint.cpp)

@@ -15,6 +15,7 @@
 #include "coordination/internal/cascade.hpp"
 #include "coordination/internal/event_messages.hpp"
 #include "coordination/internal/fleet_state.hpp"
+#include "coordination/internal/follow_order.hpp"
 #include "rail_planner/routing/classic_dijkstra.hpp"
 
 namespace rail_planner::coordination {
@@ -70,6 +71,42 @@ EventContext startEvent(internal::FleetState& s, Time now, const char* method, s
   cx.result.event = std::move(title);
   cx.result.time = now;
   return cx;
+}
+
+/// Sums of arrivals closer than this are a tie (LateChoice).
+constexpr Duration kArrivalTie = 1e-6;
+
+/// robotLate() by the rule (the paper's): the late robot's plan shifted by
+/// the delay from its visit `w` on; whoever it meets waits or replans.
+EventResult lateByRule(internal::FleetState& s, RobotId robot, StationIndex where, std::size_t w, Duration delay,
+                       Time t) {
+  RobotRecord& x = s.robots.at(robot);
+  EventContext cx = startEvent(s, t, "robotLate", s.text.lateEvent(robot, where, delay, t));
+  EventResult& result = cx.result;
+  // Tentative: the same plan, leaving `where` `delay` later.
+  timing::Itinerary tentative = x.itinerary;
+  tentative.visits[w].t_out += delay;
+  for (std::size_t i = w + 1; i < tentative.visits.size(); ++i) {
+    tentative.visits[i].t_in += delay;
+    if (tentative.visits[i].t_out != kInfiniteTime) tentative.visits[i].t_out += delay;
+  }
+  s.fill(tentative, x.request.release_time);
+  x.late_station = where;
+  x.late_until = x.itinerary.visits[w].t_out + delay;
+  RobotChange change;
+  change.robot = robot;
+  change.what = RobotChange::What::Delayed;
+  change.why = s.text.lateChange(where, delay);
+  change.strategy = Strategy::Forced;
+  change.arrival_before = x.itinerary.arrival;
+  change.arrival_after = tentative.arrival;
+  result.changes.push_back(change);
+  x.strategy = Strategy::Forced;
+  Cascade(s).applyTentative(x, tentative, cx, s.text.lateHappened(where));
+  for (RobotChange& c : result.changes) {
+    if (c.robot == robot) c.arrival_after = s.robots.at(robot).itinerary.arrival;
+  }
+  return std::move(cx.result);
 }
 
 }  // namespace
@@ -237,31 +274,68 @@ EventResult Coordinator::robotLate(RobotId robot, StationIndex where, Duration d
                                 std::to_string(robot) + " is not at, nor driving into, station " +
                                 s.sid(where));
   }
+  if (!s.options.follow_pass_order_on_late) {
+    EventResult result = lateByRule(s, robot, where, w, delay, t);
+    s.late_totals += result.late;
+    return result;
+  }
+  // Follow the order (issue 15 item 4), computed before anything changes;
+  // the rule then runs on a copy, so the fleet can take either.
+  const internal::OrderCandidate order = internal::followOrder(s, robot, w, delay, t);
+  LateChoice choice;
+  choice.compared = true;
+  if (!order.feasible) {
+    choice.order_reason = order.reason;
+    EventResult result = lateByRule(s, robot, where, w, delay, t);
+    result.late = choice;
+    s.late_totals += choice;
+    return result;
+  }
+  auto by_rule = std::make_unique<State>(s);
+  EventResult rule = lateByRule(*by_rule, robot, where, w, delay, t);
   EventContext cx = startEvent(s, t, "robotLate", s.text.lateEvent(robot, where, delay, t));
-  EventResult& result = cx.result;
-  // Tentative: the same plan, leaving `where` `delay` later.
-  timing::Itinerary tentative = x.itinerary;
-  tentative.visits[w].t_out += delay;
-  for (std::size_t i = w + 1; i < tentative.visits.size(); ++i) {
-    tentative.visits[i].t_in += delay;
-    if (tentative.visits[i].t_out != kInfiniteTime) tentative.visits[i].t_out += delay;
+  const auto keepRule = [&](std::string why) {
+    choice.order_reason = std::move(why);
+    rule.late = choice;
+    state_ = std::move(by_rule);
+    state_->late_totals += choice;
+    return std::move(rule);
+  };
+  // The arrivals before the event (robots planned then), the candidates' after.
+  std::map<RobotId, Time> before;
+  for (const auto& [id, r] : s.robots) {
+    if (r.status == RobotStatus::Planned) before.emplace(id, r.itinerary.arrival);
   }
-  s.fill(tentative, x.request.release_time);
-  x.late_station = where;
-  x.late_until = x.itinerary.visits[w].t_out + delay;
-  RobotChange change;
-  change.robot = robot;
-  change.what = RobotChange::What::Delayed;
-  change.why = s.text.lateChange(where, delay);
-  change.strategy = Strategy::Forced;
-  change.arrival_before = x.itinerary.arrival;
-  change.arrival_after = tentative.arrival;
-  result.changes.push_back(change);
-  x.strategy = Strategy::Forced;
-  Cascade(s).applyTentative(x, tentative, cx, s.text.lateHappened(where));
-  for (RobotChange& c : result.changes) {
-    if (c.robot == robot) c.arrival_after = s.robots.at(robot).itinerary.arrival;
+  if (!internal::installOrder(s, order, robot, where, w, delay, cx)) {
+    return keepRule("a retimed plan meets the reservations");
   }
+  choice.order_feasible = true;
+  choice.order_changed = order.robots.size();
+  choice.rule_changed = rule.changes.size();
+  std::set<RobotId> either(order.robots.begin(), order.robots.end());
+  for (const RobotChange& c : rule.changes) either.insert(c.robot);
+  const auto arrival = [](const State& in, RobotId id) {
+    const auto found = in.robots.find(id);
+    if (found == in.robots.end() || found->second.status != RobotStatus::Planned) return kInfiniteTime;
+    return found->second.itinerary.arrival;
+  };
+  choice.order_arrivals = 0.0;
+  choice.rule_arrivals = 0.0;
+  for (const RobotId id : either) {
+    if (!before.count(id)) continue;
+    ++choice.robots;
+    choice.order_arrivals += arrival(s, id);
+    choice.rule_arrivals += arrival(*by_rule, id);
+  }
+  // Ties follow the order: it changes no route.
+  if (choice.rule_arrivals < choice.order_arrivals - kArrivalTie) return keepRule("");
+  choice.followed_order = true;
+  cx.result.conflicts_before = rule.conflicts_before;
+  Cascade cascade(s);
+  cascade.retryHeld(cx);
+  cascade.finish(cx);
+  cx.result.late = choice;
+  s.late_totals += choice;
   return std::move(cx.result);
 }
 
@@ -479,6 +553,7 @@ common::Time Coordinator::now() const { return state_->now; }
 common::Time Coordinator::horizonEnd() const { return state_->horizon.end(); }
 
 const FallbackFigures& Coordinator::fallbackTotals() const { return state_->fallback_totals; }
+const LateFigures& Coordinator::lateTotals() const { return state_->late_totals; }
 const track::TrackMap& Coordinator::map() const { return *state_->map; }
 const track::Kinematics& Coordinator::kinematics() const { return state_->kinematics; }
 

@@ -13,6 +13,7 @@ const char* toString(Strategy strategy) {
     case Strategy::Forced: return "forced";
     case Strategy::Hold: return "hold";
     case Strategy::Joint: return "joint";
+    case Strategy::FollowOrder: return "follow_order";
   }
   return "initial";
 }
@@ -27,6 +28,18 @@ FallbackFigures& FallbackFigures::operator+=(const FallbackFigures& other) {
   knots_found += other.knots_found;
   knots_untied += other.knots_untied;
   if (!other.last_status.empty()) last_status = other.last_status;
+  return *this;
+}
+
+LateFigures& LateFigures::operator+=(const LateChoice& choice) {
+  ++events;
+  if (choice.compared) ++compared;
+  if (choice.order_feasible) ++order_feasible;
+  if (choice.followed_order) {
+    ++followed_order;
+  } else {
+    ++rule;
+  }
   return *this;
 }
 

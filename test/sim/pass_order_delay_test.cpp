@@ -12,14 +12,19 @@
 #include <string>
 #include <vector>
 
+#include "rail_planner/coordination/coordinator.hpp"
 #include "rail_planner/planning/config_space_solver.hpp"
 #include "rail_planner/planning/config_space_timing.hpp"
 #include "rail_planner/sim/motion_model.hpp"
+#include "rail_planner/timing/order_retiming.hpp"
 #include "rail_planner/timing/window_model.hpp"
 #include "rail_planner/validation/validator.hpp"
+#include "sim/meeting_check.hpp"
 
 namespace rail_planner::sim {
 namespace {
+
+using test::firstMeeting;
 
 using common::StationIndex;
 
@@ -41,38 +46,6 @@ track::TrackMap ringWithSpurs(int ring) {
     map.addSegment(static_cast<StationIndex>(i), spur, 5.0);
   }
   return map;
-}
-
-/// The first time two of the robots meet (one station zone, or bodies
-/// overlapping on one segment), sampled every 50 ms up to `end`; "" if never.
-std::string firstMeeting(const track::TrackMap& map, const track::Kinematics& kinematics,
-                         std::vector<MotionModel>& models, common::Time end) {
-  for (common::Time t = 0.0; t <= end; t += 0.05) {
-    std::vector<MotionState> states;
-    for (auto& m : models) {
-      m.advanceTo(t);
-      states.push_back(m.state());
-    }
-    for (std::size_t a = 0; a < states.size(); ++a) {
-      for (std::size_t b = a + 1; b < states.size(); ++b) {
-        const MotionState& x = states[a];
-        const MotionState& y = states[b];
-        const std::string who = "robots " + std::to_string(a + 1) + " and " + std::to_string(b + 1);
-        if (x.station != common::kNoStation && x.station == y.station) {
-          return who + " in one zone at " + std::to_string(t) + " s";
-        }
-        if (x.segment != common::kNoSegment && x.segment == y.segment) {
-          const track::Segment& s = map.segment(x.segment);
-          const double px = x.from == s.a ? x.offset_m : s.length_m - x.offset_m;
-          const double py = y.from == s.a ? y.offset_m : s.length_m - y.offset_m;
-          if (std::abs(px - py) < kinematics.robot_length_m - 1e-6) {
-            return who + " overlap on a segment at " + std::to_string(t) + " s";
-          }
-        }
-      }
-    }
-  }
-  return "";
 }
 
 TEST(PassOrderDelayTest, TheMeetingCheckSeesARobotDrivingThroughAnother) {
@@ -154,6 +127,67 @@ TEST(PassOrderDelayTest, RandomDelaysInThePassOrderNeverBringTwoRobotsTogether) 
     }
   }
   EXPECT_GT(delayed_runs, 5u);
+}
+
+
+TEST(PassOrderDelayTest, APrioritizedPlanRetimedAlongItsOrderNeverBringsTwoRobotsTogether) {
+  // Plans without a step plan (the coordinator's prioritized planning, with
+  // its waits): a random robot is late at a random visit, the fleet retimed
+  // along the order its windows imply (timing::retimeAlongPassOrder).
+  const track::TrackMap map = ringWithSpurs(18);
+  const track::Kinematics kinematics;
+  const timing::WindowModel model(kinematics);
+  std::size_t behind = 0;
+  for (std::uint32_t seed = 1; seed <= 12; ++seed) {
+    SCOPED_TRACE(seed);
+    std::mt19937 rng(seed);
+    std::vector<StationIndex> cells(map.stationCount());
+    std::iota(cells.begin(), cells.end(), 0);
+    const std::size_t robots = 4 + seed % 4;
+    std::shuffle(cells.begin(), cells.end(), rng);
+    std::vector<planning::Request> requests(robots);
+    for (std::size_t i = 0; i < robots; ++i) {
+      requests[i].robot = static_cast<common::RobotId>(i + 1);
+      requests[i].priority = static_cast<int>(i + 1);
+      requests[i].start = cells[i];
+      requests[i].goal = cells[robots + i];
+    }
+    coordination::Coordinator coordinator(map, kinematics);
+    coordinator.coordinate(requests);
+    const std::vector<timing::Itinerary> on_time = coordinator.itineraries();
+    ASSERT_TRUE(validation::validate(map, kinematics, on_time).ok());
+    std::vector<std::size_t> movers;
+    for (std::size_t r = 0; r < on_time.size(); ++r) {
+      if (on_time[r].visits.size() >= 2) movers.push_back(r);
+    }
+    if (movers.empty()) continue;
+    timing::LateVisit late;
+    late.itinerary = movers[std::uniform_int_distribution<std::size_t>(0, movers.size() - 1)(rng)];
+    late.visit = std::uniform_int_distribution<std::size_t>(0, on_time[late.itinerary].visits.size() - 2)(rng);
+    late.delay = std::uniform_real_distribution<double>(1.0, 20.0)(rng);
+    const auto retimed = timing::retimeAlongPassOrder(map, model, on_time, late);
+    ASSERT_TRUE(retimed) << retimed.reason;
+    behind += retimed.changed.size() - 1;
+    std::vector<timing::Itinerary> plans = on_time;
+    for (std::size_t n = 0; n < retimed.changed.size(); ++n) plans[retimed.changed[n]] = retimed.itineraries[n];
+    const auto report = validation::validate(map, kinematics, plans);
+    ASSERT_TRUE(report.ok()) << report.summary();
+    std::vector<MotionModel> models;
+    common::Time end = 0.0;
+    for (const timing::Itinerary& plan : plans) {
+      ASSERT_EQ(plan.route(), on_time[static_cast<std::size_t>(&plan - plans.data())].route());
+      models.emplace_back(map, kinematics, plan.start(), 0.0);
+      ASSERT_FALSE(models.back().setReservation(plan, 0.0).has_value());
+      end = std::max(end, plan.arrival);
+    }
+    const std::string met = firstMeeting(map, kinematics, models, end + 5.0);
+    ASSERT_TRUE(met.empty()) << met;
+    for (std::size_t r = 0; r < plans.size(); ++r) {
+      EXPECT_TRUE(models[r].state().arrived) << "robot " << plans[r].robot;
+      EXPECT_EQ(models[r].state().station, plans[r].goal()) << "robot " << plans[r].robot;
+    }
+  }
+  EXPECT_GT(behind, 2u);  // the delays did reach robots behind the late ones
 }
 
 }  // namespace

@@ -174,6 +174,16 @@ class Coordinator {
 
   /**
    * A robot reports that it will leave a station later than planned.
+   *
+   * Two candidates (issue 15 item 4; CoordinatorOptions::follow_pass_order_on_late):
+   * the rule (its plan shifted by the delay; the robots it then meets wait
+   * or replan, as in the class comment) and following the pass order (the
+   * delay carried along the order the plans' windows imply,
+   * timing::retimeAlongPassOrder(): the robots behind it wait longer, same
+   * routes, nobody replans; with a horizon only the window is ordered and
+   * reserved). The smaller sum of arrivals over the robots either changes
+   * is taken, a tie follows the order; EventResult::late says which and why,
+   * lateTotals() counts them.
    * @param robot the late robot
    * @param where a station of its remaining route: it keeps its plan up to
    *        there and leaves it `delay` later
@@ -277,6 +287,9 @@ class Coordinator {
   /// The config-space fallback's figures (joint searches, robots planned,
   /// knots found and untied), summed over every call since construction.
   const FallbackFigures& fallbackTotals() const;
+  /// robotLate()'s choices (follow the pass order or the rule), summed over
+  /// every late event since construction.
+  const LateFigures& lateTotals() const;
 
   const track::TrackMap& map() const;
   const track::Kinematics& kinematics() const;

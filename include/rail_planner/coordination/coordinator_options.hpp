@@ -56,6 +56,12 @@ struct CoordinatorOptions {
   bool joint_fallback = true;
   /// Wall-clock limit of each config-space search of the fallback.
   double joint_time_limit_s = 2.0;
+  /// robotLate() (issue 15 item 4): besides the rule (the robots in conflict
+  /// with the late plan wait or replan), the late robot's delay carried along
+  /// the pass order of the plans (timing::retimeAlongPassOrder(): the robots
+  /// behind it wait longer, nobody replans); the earlier by LateChoice's rule
+  /// is taken. Off: the rule alone, as the paper does.
+  bool follow_pass_order_on_late = true;
   /// The joint set grows by the robots whose plans the joint plan meets, up
   /// to this many searches per call; then the robots stay held.
   std::size_t joint_max_searches = 8;

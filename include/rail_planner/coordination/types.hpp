@@ -29,10 +29,11 @@ enum class Strategy {
   Replanning,    ///< a new time-windowed route from where it is (ERRATA 12b)
   Forced,        ///< set by an event and kept: a delay taken as reported, a faulted robot
   Hold,          ///< fallback: no feasible plan, it stands where it is
-  Joint          ///< planned jointly with others by the config-space solver (the fallback of a hold)
+  Joint,         ///< planned jointly with others by the config-space solver (the fallback of a hold)
+  FollowOrder    ///< behind a late robot in the pass order: the same route and order, later windows (issue 15)
 };
 
-/// "initial", "delay_waiting", "replanning", "forced", "hold", "joint".
+/// "initial", "delay_waiting", "replanning", "forced", "hold", "joint", "follow_order".
 const char* toString(Strategy strategy);
 
 /// What a robot is doing in the plan.
@@ -109,6 +110,39 @@ struct FallbackFigures {
   FallbackFigures& operator+=(const FallbackFigures& other);
 };
 
+/**
+ * Coordinator::robotLate()'s choice (issue 15 item 4) between following the
+ * pass order (the late robot's delay carried along the order its plan's
+ * windows imply: the robots behind it wait longer where they pass after it,
+ * nobody replans) and the coordination rule (the robots in conflict with the
+ * delayed plan wait or replan, the cascade). The rule: the smaller sum of
+ * arrivals over the robots either candidate changes (of those planned before
+ * the event; a robot left without a plan counts as never arriving); a tie
+ * follows the order, which changes no route.
+ */
+struct LateChoice {
+  bool compared = false;          ///< the order was tried (CoordinatorOptions::follow_pass_order_on_late)
+  bool order_feasible = false;    ///< it could be followed conflict-free
+  std::string order_reason;       ///< why not (when not feasible)
+  bool followed_order = false;    ///< the choice (else: the rule's cascade)
+  std::size_t robots = 0;         ///< the robots either candidate changes
+  common::Time order_arrivals = common::kInfiniteTime;  ///< Σ arrival over them, following the order
+  common::Time rule_arrivals = common::kInfiniteTime;   ///< Σ arrival over them, by the rule
+  std::size_t order_changed = 0;  ///< robots the order changes (the late one included)
+  std::size_t rule_changed = 0;   ///< robots the rule changes (the late one included)
+};
+
+/// LateChoice summed over events (Coordinator::lateTotals()).
+struct LateFigures {
+  std::size_t events = 0;          ///< late events
+  std::size_t compared = 0;        ///< of those, with the order tried
+  std::size_t order_feasible = 0;  ///< ... and feasible
+  std::size_t followed_order = 0;  ///< the order taken
+  std::size_t rule = 0;            ///< the rule taken (the order infeasible, later, or not tried)
+
+  LateFigures& operator+=(const LateChoice& choice);
+};
+
 /// The outcome of Coordinator::coordinate(): the paper's "before" and "after".
 struct CoordinationReport {
   std::vector<timing::Itinerary> before;   ///< each robot on its classic route, no regard to others
@@ -144,6 +178,7 @@ struct EventResult {
   std::vector<Conflict> conflicts_after;   ///< what is left (empty unless physically unavoidable)
   std::vector<RobotChange> changes;
   FallbackFigures fallback;              ///< the config-space fallback for the robots left held
+  LateChoice late;                       ///< robotLate(): follow the order or the rule
   /// The robots whose plan was re-coordinated (subset of changes).
   std::vector<common::RobotId> replanned() const;
 };

@@ -86,6 +86,11 @@ std::string EventMessages::lateChange(StationIndex where, Duration delay) const 
   return "it leaves station " + station(where) + " " + formatTime(delay) + " s later than planned";
 }
 
+std::string EventMessages::behindInOrder(common::RobotId late, StationIndex where) const {
+  return "behind robot " + std::to_string(late) + " (late at station " + station(where) +
+         ") in the pass order: the same route and order, waiting longer where it passes after it";
+}
+
 std::string EventMessages::lateHappened(StationIndex where) const {
   return "is late at station " + station(where);
 }

@@ -49,6 +49,8 @@ class EventMessages {
   // ---------------------------------------- why the event's robot changed ----
 
   std::string lateChange(common::StationIndex where, common::Duration delay) const;
+  /// A robot behind a late one in the pass order (it keeps route and order).
+  std::string behindInOrder(common::RobotId late, common::StationIndex where) const;
   /// What the late robot did, as the robots that yield to it read it.
   std::string lateHappened(common::StationIndex where) const;
   std::string faultChange(const std::vector<timing::Closure>& closed) const;

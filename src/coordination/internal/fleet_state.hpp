@@ -104,6 +104,7 @@ struct FleetState {
   std::map<common::RobotId, RobotRecord> robots;
   common::Time now = -common::kInfiniteTime;  ///< the last event's time
   FallbackFigures fallback_totals;            ///< the config-space fallback, summed over the calls
+  LateFigures late_totals;                    ///< robotLate()'s choices, summed over the calls
 
   // ----------------------------------------------------------- records ----
 
