@@ -23,6 +23,12 @@
 // the mean number of robots the event re-coordinated; held_at_event (robots
 // standing without a plan when the events come) and, rolling,
 // rolls_left_conflicts (what the rolls reported left: trapped stands).
+//  * BM_LateChoice (issue 15 item 4): BM_Late at 300 and 1,000 robots. Built
+//    where robotLate() compares "follow the pass order" with the rule
+//    (timing/order_retiming.hpp exists), it also counts how often each
+//    candidate was taken (follow_order, rule) and how often the order was
+//    feasible (order_feasible); built at an earlier commit (the rule alone)
+//    the same source times the rule, for a before / after in one run.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -36,6 +42,12 @@
 
 #include "rail_planner/coordination/coordinator.hpp"
 #include "rail_planner/track/moving_ai_loader.hpp"
+
+#if __has_include("rail_planner/timing/order_retiming.hpp")
+#define RAIL_PLANNER_LATE_CHOICE 1
+#else
+#define RAIL_PLANNER_LATE_CHOICE 0
+#endif
 
 namespace {
 
@@ -139,6 +151,10 @@ void recoordinate(benchmark::State& state, Event event) {
   std::vector<double> times_ms;
   std::size_t replanned = 0;
   std::size_t k = 0;
+  std::size_t changed = 0;  // robots whose plan the event changed
+#if RAIL_PLANNER_LATE_CHOICE
+  coordination::LateFigures choices;
+#endif
   for (auto _ : state) {
     coordination::Coordinator copy = *f->coordinator;  // not timed (manual time)
     const auto [robot, when] = f->events[k++ % f->events.size()];
@@ -160,6 +176,10 @@ void recoordinate(benchmark::State& state, Event event) {
     state.SetIterationTime(seconds);
     times_ms.push_back(1e3 * seconds);
     replanned += result.replanned().size();
+    changed += result.changes.size();
+#if RAIL_PLANNER_LATE_CHOICE
+    if (event == Event::Late) choices += result.late;
+#endif
     benchmark::DoNotOptimize(result);
   }
   state.counters["median_ms"] = percentile(times_ms, 0.5);
@@ -178,10 +198,20 @@ void recoordinate(benchmark::State& state, Event event) {
     state.counters["rolls_left_conflicts"] = static_cast<double>(f->rolls_left);
   }
   state.counters["held_at_event"] = static_cast<double>(f->held);
+  state.counters["changed_per_event"] =
+      times_ms.empty() ? 0.0 : static_cast<double>(changed) / static_cast<double>(times_ms.size());
+#if RAIL_PLANNER_LATE_CHOICE
+  if (event == Event::Late) {
+    state.counters["follow_order"] = static_cast<double>(choices.followed_order);
+    state.counters["rule"] = static_cast<double>(choices.rule);
+    state.counters["order_feasible"] = static_cast<double>(choices.order_feasible);
+  }
+#endif
 }
 
 void BM_Late(benchmark::State& state) { recoordinate(state, Event::Late); }
 void BM_Fault(benchmark::State& state) { recoordinate(state, Event::Fault); }
+void BM_LateChoice(benchmark::State& state) { recoordinate(state, Event::Late); }
 
 // Args: robots, release spacing in ms (1000: stream, 0: burst), horizon in s
 // (0: whole plans). 100 events per 100-robot setting and per rolling-horizon
@@ -198,6 +228,11 @@ void BM_Fault(benchmark::State& state) { recoordinate(state, Event::Fault); }
       ->Unit(benchmark::kMillisecond)
 RAIL_PLANNER_EVENT_BENCH(BM_Late);
 RAIL_PLANNER_EVENT_BENCH(BM_Fault);
+// Args as above: 300 robots with whole plans and both at the rolling 60 s
+// horizon, a stream (one release a second); 50 events each.
+BENCHMARK(BM_LateChoice)->ArgNames({"robots", "spacing_ms", "horizon_s"})->Args({300, 1000, 0})
+    ->Args({300, 1000, 60})->Args({1000, 1000, 60})->Iterations(50)->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
