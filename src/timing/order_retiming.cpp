@@ -31,11 +31,14 @@ struct Edge {
   Duration weight;  // D(to) >= D(from) + weight
 };
 
-// One plan as the graph sees it.
+// One plan as the graph sees it: its departures lo .. hi - 1 (from the
+// first visit not over by now to the last one in the order's window).
 struct PlanNodes {
-  std::vector<PassKind> pass;
-  std::vector<Duration> gap;   // per driven segment
-  std::size_t first = 0;       // its departures: nodes first .. first + visits - 2
+  std::vector<PassKind> pass;  // visits lo .. hi (hi: while there is one)
+  std::vector<Duration> gap;   // segments lo .. hi - 1
+  std::size_t lo = 0;
+  std::size_t hi = 0;
+  std::size_t first = 0;       // node of departure lo
   bool fixed = false;
 };
 
@@ -58,8 +61,11 @@ OrderRetiming retimeAlongPassOrder(const track::TrackMap& map, const WindowModel
   const track::Kinematics& kinematics = model.kinematics();
   OrderRetiming result;
 
-  // Nodes: the departures, at their planned times.
+  // Nodes: the departures, at their planned times. Those over by now can
+  // never move (nor can a push through them: it would be caught as past),
+  // and beyond the window nothing is ordered, so neither is a node.
   std::vector<PlanNodes> info(plans.size());
+  std::vector<std::size_t> cut(plans.size(), 0);  // visits in the order's window
   std::size_t nodes = 0;
   for (std::size_t i = 0; i < plans.size(); ++i) {
     const auto& visits = plans[i].visits;
@@ -67,12 +73,19 @@ OrderRetiming retimeAlongPassOrder(const track::TrackMap& map, const WindowModel
     p.first = nodes;
     p.fixed = !limits.fixed.empty() && limits.fixed[i];
     if (visits.empty()) continue;
+    if (visits.back().t_out != kInfiniteTime) p.fixed = true;
+    while (p.lo + 1 < visits.size() && visits[p.lo].t_out < limits.now) ++p.lo;
+    while (cut[i] < visits.size() && visits[cut[i]].t_in <= limits.order_until) ++cut[i];
+    p.hi = std::max(p.lo, std::min(visits.size() - 1, cut[i]));
+    if (p.hi == p.lo) continue;
     const auto route = plans[i].route();
-    for (std::size_t k = 0; k < visits.size(); ++k) p.pass.push_back(passKindAt(map, kinematics, route, k));
-    for (std::size_t k = 0; k + 1 < visits.size(); ++k) {
+    p.pass.resize(visits.size());
+    p.gap.resize(visits.size() - 1);
+    for (std::size_t k = p.lo; k <= p.hi && k < visits.size(); ++k) p.pass[k] = passKindAt(map, kinematics, route, k);
+    for (std::size_t k = p.lo; k < p.hi; ++k) {
       const auto segment = map.findSegment(route[k], route[k + 1]);
       if (!segment) throw std::invalid_argument(where + "a plan has stations that are not joined");
-      p.gap.push_back(model.segmentGap(map.segment(*segment).length_m));
+      p.gap[k] = model.segmentGap(map.segment(*segment).length_m);
       // The Table 1 windows of its route (else it is fixed: e.g. a piece after a stop).
       const Duration held = visits[k].t_out - visits[k].t_in;
       if (!(held >= model.passDuration(p.pass[k]) - kTimingTolerance) ||
@@ -80,52 +93,60 @@ OrderRetiming retimeAlongPassOrder(const track::TrackMap& map, const WindowModel
         p.fixed = true;
       }
     }
-    if (visits.back().t_out != kInfiniteTime) p.fixed = true;
-    nodes += visits.size() - 1;
+    nodes += p.hi - p.lo;
   }
-  if (info[late.itinerary].fixed) {
+  const PlanNodes& late_plan = info[late.itinerary];
+  if (late_plan.fixed) {
     result.reason = "the late robot's plan cannot be retimed";
+    return result;
+  }
+  if (late.visit < late_plan.lo || late.visit >= late_plan.hi) {
+    result.reason = "the late visit is over or beyond the order's window";
     return result;
   }
   std::vector<Time> planned(nodes);
   std::vector<std::size_t> owner(nodes);
   for (std::size_t i = 0; i < plans.size(); ++i) {
-    for (std::size_t k = 0; k + 1 < plans[i].visits.size(); ++k) {
-      planned[info[i].first + k] = plans[i].visits[k].t_out;
-      owner[info[i].first + k] = i;
+    for (std::size_t k = info[i].lo; k < info[i].hi; ++k) {
+      planned[info[i].first + k - info[i].lo] = plans[i].visits[k].t_out;
+      owner[info[i].first + k - info[i].lo] = i;
     }
   }
-  const auto node = [&](std::size_t i, std::size_t k) { return info[i].first + k; };
+  const auto node = [&](std::size_t i, std::size_t k) { return info[i].first + k - info[i].lo; };
   const auto lag = [&](std::size_t i, std::size_t k) { return model.bodyLag(info[i].pass[k]); };
-  const auto ordered = [&](std::size_t i, std::size_t k) { return plans[i].visits[k].t_in <= limits.order_until; };
 
   std::vector<std::vector<Edge>> out(nodes);
-  // A departure that must stay before a fixed time: a robot standing at its first station since then.
+  // A departure that must stay before a fixed time: the visit after it there
+  // began at a time that cannot move (a robot standing at its first station
+  // since then, or driving into the station already).
   std::vector<Time> latest(nodes, kInfiniteTime);
   // Own route: the next departure at least the gap and the next pass later.
   for (std::size_t i = 0; i < plans.size(); ++i) {
-    for (std::size_t k = 1; k + 1 < plans[i].visits.size(); ++k) {
+    for (std::size_t k = info[i].lo + 1; k < info[i].hi; ++k) {
       out[node(i, k - 1)].push_back({node(i, k), info[i].gap[k - 1] + model.passDuration(info[i].pass[k])});
     }
   }
   // Stations: the visit before (by t_in, among the visits in the order).
+  // Visits over by now head each station's order and are left out of it.
   {
     std::vector<Itinerary> in_order(plans.size());
     for (std::size_t i = 0; i < plans.size(); ++i) {
       in_order[i].robot = plans[i].robot;
-      for (std::size_t k = 0; k < plans[i].visits.size() && ordered(i, k); ++k) {
-        in_order[i].visits.push_back(plans[i].visits[k]);
+      if (info[i].lo < cut[i]) {
+        in_order[i].visits.assign(plans[i].visits.begin() + static_cast<std::ptrdiff_t>(info[i].lo),
+                                  plans[i].visits.begin() + static_cast<std::ptrdiff_t>(cut[i]));
       }
     }
     const auto before = stationPassOrder(in_order);
     for (std::size_t i = 0; i < before.size(); ++i) {
-      for (std::size_t k = 0; k < before[i].size(); ++k) {
-        if (!before[i][k]) continue;
-        const std::size_t j = before[i][k]->itinerary;
-        const std::size_t kj = before[i][k]->visit;
+      for (std::size_t n = 0; n < before[i].size(); ++n) {
+        if (!before[i][n]) continue;
+        const std::size_t k = n + info[i].lo;
+        const std::size_t j = before[i][n]->itinerary;
+        const std::size_t kj = before[i][n]->visit + info[j].lo;
         if (kj + 1 >= plans[j].visits.size()) continue;  // it never leaves: the plan has nobody after it
-        if (k == 0) {
-          latest[node(j, kj)] = std::min(latest[node(j, kj)], plans[i].visits[0].t_in);
+        if (k == info[i].lo) {
+          latest[node(j, kj)] = std::min(latest[node(j, kj)], plans[i].visits[k].t_in);
           continue;
         }
         // i's front enters no earlier than j's rear leaves: D_i(k-1) + gap >= D_j(kj).
@@ -134,7 +155,7 @@ OrderRetiming retimeAlongPassOrder(const track::TrackMap& map, const WindowModel
     }
   }
   // Segments: the traversals in entry order.
-  for (const SegmentPasses& passes : segmentPassOrder(map, model, plans, limits.order_until)) {
+  for (const SegmentPasses& passes : segmentPassOrder(map, model, plans, limits.order_until, limits.now)) {
     const int capacity = kinematics.segmentCapacity(map.segment(passes.segment).length_m);
     const auto& seq = passes.traversals;
     for (std::size_t n = 1; n < seq.size(); ++n) {
@@ -175,7 +196,7 @@ OrderRetiming retimeAlongPassOrder(const track::TrackMap& map, const WindowModel
       const Time t = time[u] + e.weight;
       if (!(t > time[e.to] + kPushEpsilon)) continue;
       const std::size_t i = owner[e.to];
-      const std::size_t k = e.to - info[i].first;
+      const std::size_t k = e.to - info[i].first + info[i].lo;
       if (info[i].fixed) {
         result.reason = "robot " + std::to_string(plans[i].robot) + " cannot change its plan";
         return result;
@@ -199,30 +220,43 @@ OrderRetiming retimeAlongPassOrder(const track::TrackMap& map, const WindowModel
     }
   }
 
-  // The changed plans through computeRouteTiming with the waits found.
+  // The changed plans through computeRouteTiming with the waits found
+  // (outside the nodes, the planned waits: the past, and beyond the window).
   std::vector<std::size_t> changed;
-  for (std::size_t i = 0; i < plans.size(); ++i) {
-    for (std::size_t k = 0; k + 1 < plans[i].visits.size(); ++k) {
-      if (time[node(i, k)] != planned[node(i, k)]) {
-        changed.push_back(i);
-        break;
-      }
-    }
+  for (std::size_t v = 0; v < nodes; ++v) {
+    if (time[v] != planned[v] && (changed.empty() || changed.back() != owner[v])) changed.push_back(owner[v]);
   }
   std::stable_partition(changed.begin(), changed.end(), [&](std::size_t i) { return i == late.itinerary; });
   for (const std::size_t i : changed) {
     const Itinerary& old = plans[i];
+    const PlanNodes& p = info[i];
     const auto route = old.route();
     std::vector<Duration> waits(route.size(), 0.0);
     Time t_in = old.visits[0].t_in;
     std::size_t first_moved = route.size();
     for (std::size_t k = 0; k + 1 < route.size(); ++k) {
-      const Time t_out = time[node(i, k)];
-      if (first_moved == route.size() && t_out != planned[node(i, k)]) first_moved = k;
-      waits[k] = std::max(0.0, t_out - t_in - model.passDuration(info[i].pass[k]));
-      t_in += waits[k] + model.passDuration(info[i].pass[k]) + info[i].gap[k];
+      const bool is_node = k >= p.lo && k < p.hi;
+      const PassKind kind = is_node ? p.pass[k] : passKindAt(map, kinematics, route, k);
+      if (is_node) {
+        if (first_moved == route.size() && time[node(i, k)] != planned[node(i, k)]) first_moved = k;
+        waits[k] = std::max(0.0, time[node(i, k)] - t_in - model.passDuration(kind));
+      } else {
+        waits[k] = std::max(0.0, old.visits[k].t_out - old.visits[k].t_in - model.passDuration(kind));
+      }
+      const auto segment = map.findSegment(route[k], route[k + 1]);
+      t_in += waits[k] + model.passDuration(kind) + model.segmentGap(map.segment(*segment).length_m);
     }
     const RouteTiming timed = computeRouteTiming(map, model, route, old.visits[0].t_in, waits, true);
+    // What it keeps must be what it planned (else its windows are not its route's Table 1 windows).
+    for (std::size_t k = 0; k <= first_moved && k < route.size(); ++k) {
+      if (std::abs(timed.stations[k].t_in - old.visits[k].t_in) > kTimingTolerance ||
+          (k < first_moved && std::abs(timed.stations[k].t_out - old.visits[k].t_out) > kTimingTolerance)) {
+        result.reason = "robot " + std::to_string(old.robot) + "'s plan cannot be retimed";
+        result.changed.clear();
+        result.itineraries.clear();
+        return result;
+      }
+    }
     Itinerary it = old;
     for (std::size_t k = first_moved; k < route.size(); ++k) {
       it.visits[k].t_in = k == first_moved ? old.visits[k].t_in : timed.stations[k].t_in;

@@ -42,7 +42,8 @@ std::vector<std::vector<std::optional<StationPredecessor>>> stationPassOrder(
 }
 
 std::vector<SegmentPasses> segmentPassOrder(const track::TrackMap& map, const WindowModel& model,
-                                            const std::vector<Itinerary>& itineraries, common::Time until) {
+                                            const std::vector<Itinerary>& itineraries, common::Time until,
+                                            common::Time from) {
   using common::Time;
   // (entry time, traversal) per segment, the segments in first-seen order.
   std::unordered_map<common::SegmentIndex, std::size_t> slot;
@@ -54,6 +55,7 @@ std::vector<SegmentPasses> segmentPassOrder(const track::TrackMap& map, const Wi
     const auto route = itineraries[i].route();
     for (std::size_t k = 0; k + 1 < visits.size(); ++k) {
       if (!(visits[k + 1].t_in <= until)) break;
+      if (visits[k].t_out < from) continue;
       const auto segment = map.findSegment(route[k], route[k + 1]);
       if (!segment) {
         throw std::invalid_argument("[segmentPassOrder] itinerary " + std::to_string(i) +

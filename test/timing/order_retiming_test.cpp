@@ -114,12 +114,19 @@ TEST(OrderRetimingTest, PushingThePastOrAFixedPlanIsInfeasible) {
   const WindowModel model(demoKinematics());
   const std::vector<Itinerary> plans{plan(map, model, 1, {1, 2, 3, 4}, 0.0),
                                      plan(map, model, 2, {0, 1, 2, 3}, 2.0)};
-  // When robot 2's rear leaves station 0 its front has left the zone: it cannot wait there.
+  // Robot 1 stays at station 2 until 16.5 s, robot 2 waits at station 1 for it; at 14 s robot 2's
+  // front has left station 1 (it leaves at 14.5 s): it cannot wait there any longer.
+  const std::vector<Itinerary> waiting{plan(map, model, 1, {1, 2, 3, 4}, 0.0, {0, 10.0, 0, 0}),
+                                       plan(map, model, 2, {0, 1, 2, 3}, 2.0, {0, 6.0, 0, 0})};
+  expectValid(map, waiting);
   RetimingLimits past;
-  past.now = plans[1].visits[0].t_out;
-  const auto late = retimeAlongPassOrder(map, model, plans, LateVisit{0, 0, 20.0}, past);
+  past.now = 14.0;
+  const auto late = retimeAlongPassOrder(map, model, waiting, LateVisit{0, 1, 20.0}, past);
   EXPECT_FALSE(late);
   EXPECT_NE(late.reason.find("robot 2"), std::string::npos) << late.reason;
+  // Earlier it can.
+  past.now = 10.0;
+  EXPECT_TRUE(retimeAlongPassOrder(map, model, waiting, LateVisit{0, 1, 20.0}, past));
   RetimingLimits fixed;
   fixed.fixed = {false, true};
   EXPECT_FALSE(retimeAlongPassOrder(map, model, plans, LateVisit{0, 1, 10.0}, fixed));

@@ -59,11 +59,14 @@ struct SegmentPasses {
  * @param model the window terms (the body lags of the passes)
  * @param itineraries consecutive visits joined by segments
  * @param until only traversals into a visit entered by then (a horizon's end)
+ * @param from only traversals from a visit whose rear leaves it from then on
+ *        (the past left out)
  * @return the segments driven (ascending), each with its traversals
  * @throw std::invalid_argument when consecutive visits are not joined
  */
 std::vector<SegmentPasses> segmentPassOrder(const track::TrackMap& map, const WindowModel& model,
                                             const std::vector<Itinerary>& itineraries,
-                                            common::Time until = common::kInfiniteTime);
+                                            common::Time until = common::kInfiniteTime,
+                                            common::Time from = -common::kInfiniteTime);
 
 }  // namespace rail_planner::timing
