@@ -77,6 +77,8 @@ OrderRetiming retimeAlongPassOrder(const track::TrackMap& map, const WindowModel
     while (p.lo + 1 < visits.size() && visits[p.lo].t_out < limits.now) ++p.lo;
     while (cut[i] < visits.size() && visits[cut[i]].t_in <= limits.order_until) ++cut[i];
     p.hi = std::max(p.lo, std::min(visits.size() - 1, cut[i]));
+    // The late robot's own departures up to the late one (beyond the window they only shift).
+    if (i == late.itinerary) p.hi = std::max(p.hi, std::min(visits.size() - 1, late.visit + 1));
     if (p.hi == p.lo) continue;
     const auto route = plans[i].route();
     p.pass.resize(visits.size());

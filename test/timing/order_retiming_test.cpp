@@ -147,6 +147,12 @@ TEST(OrderRetimingTest, BeyondTheOrderHorizonNothingIsOrdered) {
   const auto r = retimeAlongPassOrder(map, model, plans, LateVisit{0, 0, 10.0}, window);
   ASSERT_TRUE(r) << r.reason;
   EXPECT_EQ(r.changed, (std::vector<std::size_t>{0}));
+  // A late visit beyond the window: the late robot alone shifts, nothing is ordered there.
+  window.order_until = plans[0].visits[1].t_in - 0.1;
+  const auto beyond = retimeAlongPassOrder(map, model, plans, LateVisit{0, 2, 10.0}, window);
+  ASSERT_TRUE(beyond) << beyond.reason;
+  EXPECT_EQ(beyond.changed, (std::vector<std::size_t>{0}));
+  EXPECT_DOUBLE_EQ(beyond.itineraries[0].arrival, plans[0].arrival + 10.0);
 }
 
 TEST(OrderRetimingTest, SegmentPassOrderListsEachSegmentsTraversalsByEntry) {
