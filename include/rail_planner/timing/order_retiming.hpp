@@ -69,6 +69,14 @@ struct OrderRetiming {
  * plan, or a robot standing at its first station since before (it cannot
  * come later) makes the retiming infeasible.
  *
+ * The graph holds only the departures from the first visit not over by now
+ * to the last visit in the order's window (and the late robot's up to the
+ * late one): visits over by now head every order and can never move, so an
+ * order that would need one of them to move is not seen here. The caller
+ * checks the result against its reservations (as Coordinator::robotLate()
+ * does). Beyond the window a changed plan keeps its planned waits and only
+ * shifts.
+ *
  * @param map the track
  * @param model the window terms
  * @param plans conflict-free itineraries (e.g. Coordinator's or a
@@ -76,9 +84,10 @@ struct OrderRetiming {
  * @param late the late visit and its delay
  * @param limits the past, the horizon, the fixed plans
  * @return the changed plans (visits before their first moved departure
- *         kept bit for bit; departure, arrival, travel_time (from the
- *         original departure minus the original travel time's offset),
- *         waiting, distance and turns recomputed), or infeasible with why
+ *         kept bit for bit; departure, arrival, distance and turns
+ *         recomputed, travel_time and waiting moved by the arrival's
+ *         change), or infeasible with why (also when what a changed plan
+ *         keeps is not its route's Table 1 windows)
  * @throw std::invalid_argument when `late` names no visit with a departure,
  *        the delay is not finite and > 0, or limits.fixed has a wrong size
  */
