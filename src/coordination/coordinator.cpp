@@ -15,6 +15,7 @@
 #include "coordination/internal/cascade.hpp"
 #include "coordination/internal/event_messages.hpp"
 #include "coordination/internal/fleet_state.hpp"
+#include "coordination/internal/itinerary_spans.hpp"
 #include "rail_planner/routing/classic_dijkstra.hpp"
 
 namespace rail_planner::coordination {
@@ -249,6 +250,9 @@ EventResult Coordinator::robotLate(RobotId robot, StationIndex where, Duration d
   s.fill(tentative, x.request.release_time);
   x.late_station = where;
   x.late_until = x.itinerary.visits[w].t_out + delay;
+  // Late for this pass: a new route that passes `where` more slowly (a turn
+  // where it went straight) leaves it later still (FleetState::position()).
+  x.late_pass = internal::passKinds(*s.map, s.model, x.itinerary.route())[w];
   RobotChange change;
   change.robot = robot;
   change.what = RobotChange::What::Delayed;

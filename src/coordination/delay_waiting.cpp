@@ -132,7 +132,13 @@ FixedRouteSchedule scheduleFixedRoute(const track::TrackMap& map, const timing::
       const Label& label = here[l];
       const reservation::SafeInterval gap = table.gap(full[i], label.gap);
       Time lo = label.t_in + model.passDuration(kinds[i]);
-      if (i == a) lo = std::max(lo, anchor.earliest_departure);
+      if (i == a) {
+        lo = std::max(lo, anchor.earliest_departure);
+        if (anchor.departure_pass) {
+          lo = std::max(lo, anchor.earliest_departure +
+                                std::max(0.0, model.passDuration(kinds[a]) - model.passDuration(*anchor.departure_pass)));
+        }
+      }
       const Time hi = gap.end;
       if (lo > hi) continue;
       const std::size_t gap_count = table.gapCount(next);

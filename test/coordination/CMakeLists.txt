@@ -16,7 +16,8 @@ rail_planner_add_test(coordination_test SOURCES
   rejected_input_test.cpp
   one_way_events_test.cpp
   fault_place_test.cpp
-  joint_fallback_test.cpp)
+  joint_fallback_test.cpp
+  late_pass_test.cpp)
 
 # The main job end to end: `rail_planner plan` on each shipped scenario.
 if(TARGET rail_planner_cli)

@@ -133,6 +133,22 @@ TEST(SimulatorTest, ARobotPlannedFromTheStationAheadEntersItsZoneOnlyInItsWindow
   }
 }
 
+// Seed 10 with the faults and delays above had a zone episode at 549 s:
+// robot 4, delayed 51.5 s half a second into a straight pass of station
+// 125, was sent by the coordinator into the spur there (a turn at 125)
+// with its exit kept at the straight pass's, the slower part of the turn
+// still ahead; its rear left 4 s after the window and robot 1 came in.
+// Now the coordinator adds what the slower pass takes (LatePassTest).
+TEST(SimulatorTest, ARobotLateInAZoneAndRoutedToTurnThereLeavesInItsWindow) {
+  SimulatorOptions o = checked(0.16, 10);
+  o.faults.mtbf_s = 1200.0;
+  o.faults.mttr_s = 60.0;
+  o.faults.delays_per_hour = 10.0;
+  const SimResult r = Simulator(demoDay(), o).run();
+  expectSafeAndValid(r);
+  EXPECT_GT(r.metrics.delays, 0u);
+}
+
 // As `rail_planner simulate --config config/workshop_demo.yaml --rate 10
 // --robots 2 --hours 8 --faults 3600,120 --seed 23` (with 2 s samples).
 TEST(SimulatorTest, EightHoursOnTheDemoWorkshopWithFaultsLoseNothing) {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,11 @@ struct Anchor {
   common::StationIndex station = common::kNoStation;
   common::Time t_in = 0.0;                         ///< since when it is in that zone (fixed)
   common::Time earliest_departure = 0.0;           ///< it cannot leave before (release, delay, fault)
+  /// The pass through the anchor that earliest_departure was reckoned for (a
+  /// late robot's: the one its plan had when it said how late it leaves);
+  /// a route that passes the anchor more slowly leaves the difference later
+  /// (the robot has not driven that part of its pass). Unset: any pass.
+  std::optional<timing::PassKind> departure_pass;
   common::Time release = 0.0;                      ///< the request's release: travel_time counts from it
 };
 

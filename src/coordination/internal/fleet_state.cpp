@@ -143,6 +143,7 @@ Position FleetState::position(const RobotRecord& r, Time t) const {
   p.anchor.earliest_departure = std::max(t, r.request.release_time);
   if (r.late_station == visits[k].station) {
     p.anchor.earliest_departure = std::max(p.anchor.earliest_departure, r.late_until);
+    p.anchor.departure_pass = r.late_pass;
   }
   p.anchor.release = r.request.release_time;
   if (p.at_goal) {

@@ -48,6 +48,8 @@ struct RobotRecord {
   std::vector<common::StationIndex> intended_route;  ///< the whole route it means to drive
   common::StationIndex late_station = common::kNoStation;  ///< robotLate(): it may not leave there before
   common::Time late_until = -common::kInfiniteTime;
+  /// The pass its plan had at late_station when late_until was reckoned.
+  timing::PassKind late_pass = timing::PassKind::Straight;
   // A stop on open track (fault or stranded): where it drives on to, how long it still needs.
   bool stopped_on_segment = false;
   common::StationIndex stop_next = common::kNoStation;
