@@ -138,6 +138,7 @@ FixedRouteSchedule scheduleFixedRoute(const track::TrackMap& map, const timing::
           lo = std::max(lo, anchor.earliest_departure +
                                 std::max(0.0, model.passDuration(kinds[a]) - model.passDuration(*anchor.departure_pass)));
         }
+        lo = std::max(lo, anchor.centred_at + model.exitFromCentre(kinds[a]));
       }
       const Time hi = gap.end;
       if (lo > hi) continue;

@@ -47,6 +47,17 @@ common::Duration WindowModel::passDuration(PassKind kind) const {
   return straight_pass_;
 }
 
+common::Duration WindowModel::exitFromCentre(PassKind kind) const {
+  switch (kind) {
+    case PassKind::Start: return start_exit_;
+    case PassKind::Straight:
+    case PassKind::Turn: return 0.5 * passDuration(kind);
+    case PassKind::Goal:
+    case PassKind::Only: return 0.0;
+  }
+  return 0.0;
+}
+
 common::Duration WindowModel::bodyLag(PassKind kind) const {
   const double speed =
       kind == PassKind::Turn ? kinematics_.turn_speed_mps : kinematics_.straight_speed_mps;

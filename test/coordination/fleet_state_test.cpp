@@ -158,5 +158,35 @@ TEST(FleetStateTest, UnknownRobotsAndTimeGoingBackAreErrors) {
   EXPECT_DOUBLE_EQ(line.fleet.now, 10.0);  // unchanged by the errors
 }
 
+// A robot its plan has standing centred in a zone (waiting there) that is
+// re-planned then cannot have its rear out of the zone at once: it sets off
+// from the centre, half a pass (t_0 at a start) before its rear is out. A
+// re-plan at t had it leave at t (fab20k, 200 robots: a robot re-planned by
+// a roll while it waited in a spur left 1.2 s after its window, and the
+// robot that came in next met it there).
+TEST(FleetStateTest, ARobotStandingInAZoneIsReplannedToLeaveNoSoonerThanItCan) {
+  Line line;
+  RobotRecord& r = line.add(1, {0, 1, 2, 3, 4});
+  r.itinerary = test::timed(line.map, line.fleet.kinematics, 1, {0, 1, 2, 3, 4}, 0.0, {0.0, 0.0, 10.0, 0.0, 0.0});
+  const auto& visits = r.itinerary.visits;
+  const timing::WindowModel& model = line.fleet.model;
+  const double t = visits[2].t_in + model.straightPass() / 2.0 + 4.0;  // waiting at station 2
+  ASSERT_LT(t + model.exitFromCentre(timing::PassKind::Straight), visits[2].t_out);
+  const auto p = line.fleet.position(r, t);
+  ASSERT_EQ(p.index, 2u);
+  EXPECT_DOUBLE_EQ(p.anchor.centred_at, t);
+  const reservation::ReservationTable empty(line.map, line.fleet.kinematics);
+  const auto again = scheduleFixedRoute(line.map, model, empty, p.anchor, {2, 3, 4}, 1, 1, nullptr);
+  ASSERT_TRUE(again) << again.reason;
+  EXPECT_NEAR(again.itinerary.visits[2].t_out, t + model.exitFromCentre(timing::PassKind::Straight), 1e-9);
+  // Re-planned while its plan has it on its way out already: its exit stays.
+  const double leaving = visits[2].t_out - model.exitFromCentre(timing::PassKind::Straight) + 0.2;
+  ASSERT_EQ(line.fleet.position(r, leaving).index, 2u);
+  const auto q = line.fleet.position(r, leaving);
+  const auto kept = scheduleFixedRoute(line.map, model, empty, q.anchor, {2, 3, 4}, 1, 1, nullptr);
+  ASSERT_TRUE(kept) << kept.reason;
+  EXPECT_NEAR(kept.itinerary.visits[2].t_out, visits[2].t_out, 1e-9);
+}
+
 }  // namespace
 }  // namespace rail_planner::coordination

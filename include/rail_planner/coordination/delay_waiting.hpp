@@ -28,6 +28,11 @@ struct Anchor {
   /// a route that passes the anchor more slowly leaves the difference later
   /// (the robot has not driven that part of its pass). Unset: any pass.
   std::optional<timing::PassKind> departure_pass;
+  /// When its plan may have it stand centred in the zone (a re-plan's now, or
+  /// when its plan had it set off): its rear cannot be out before this plus
+  /// the rest of its pass from the centre (WindowModel::exitFromCentre() of
+  /// the new route's pass). -inf: no such bound.
+  common::Time centred_at = -common::kInfiniteTime;
   common::Time release = 0.0;                      ///< the request's release: travel_time counts from it
 };
 

@@ -45,6 +45,10 @@ class WindowModel {
   /// The window length of a pass without waiting (Goal: t_e up to the arrival; Only: 0).
   common::Duration passDuration(PassKind kind) const;
 
+  /// From standing centred in the zone until the rear is out: t_0 from a start,
+  /// half the pass through it (a pass is symmetric about the station), 0 otherwise.
+  common::Duration exitFromCentre(PassKind kind) const;
+
   /// L_a / v with the speed of the pass: the time between the front and the rear
   /// crossing a zone boundary (turn speed for a Turn pass, v_s otherwise).
   common::Duration bodyLag(PassKind kind) const;

@@ -146,6 +146,10 @@ Position FleetState::position(const RobotRecord& r, Time t) const {
     p.anchor.departure_pass = r.late_pass;
   }
   p.anchor.release = r.request.release_time;
+  // At t its plan has its centre in the zone, or already on its way out
+  // since t_out minus the rest of the pass: it cannot leave before that
+  // plus the rest of the new pass (not at t, when it stands there).
+  p.anchor.centred_at = std::min(t, visits[k].t_out - model.exitFromCentre(kinds[k]));
   if (p.at_goal) {
     p.commit_until = kInfiniteTime;
   } else {
