@@ -143,8 +143,13 @@ Position FleetState::position(const RobotRecord& r, Time t) const {
   p.anchor.earliest_departure = std::max(t, r.request.release_time);
   if (r.late_station == visits[k].station) {
     p.anchor.earliest_departure = std::max(p.anchor.earliest_departure, r.late_until);
+    p.anchor.departure_pass = r.late_pass;
   }
   p.anchor.release = r.request.release_time;
+  // At t its plan has its centre in the zone, or already on its way out
+  // since t_out minus the rest of the pass: it cannot leave before that
+  // plus the rest of the new pass (not at t, when it stands there).
+  p.anchor.centred_at = std::min(t, visits[k].t_out - model.exitFromCentre(kinds[k]));
   if (p.at_goal) {
     p.commit_until = kInfiniteTime;
   } else {

@@ -1,5 +1,6 @@
 #include "coordination/internal/follow_order.hpp"
 
+#include "coordination/internal/itinerary_spans.hpp"
 #include "rail_planner/timing/order_retiming.hpp"
 
 namespace rail_planner::coordination::internal {
@@ -61,6 +62,9 @@ bool installOrder(FleetState& f, const OrderCandidate& order, RobotId robot, Sta
     if (id == robot) {
       r.late_station = where;
       r.late_until = r.itinerary.visits[visit].t_out + delay;
+      // The same route, so the same pass; a later re-route that turns here
+      // leaves later still (FleetState::position()).
+      r.late_pass = internal::passKinds(*f.map, f.model, r.itinerary.route())[visit];
       change.why = f.text.lateChange(where, delay);
       change.strategy = Strategy::Forced;
     } else {
