@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <stdexcept>
+#include <tuple>
 
 #include "config_space_test_support.hpp"
 #include "rail_planner/planning/mapf_mode.hpp"
@@ -295,6 +297,95 @@ TEST(ConfigSpaceSolverTest, RemoveReturnsKeepsTheRulesAndNeverAddsMoves) {
       EXPECT_LT(moves(refined), moves(raw.plan));
     }
   }
+}
+
+/// removeReturns() as first written (every visit sorted by station), kept
+/// here as the reference the single sweep must match move for move.
+std::size_t removeReturnsBySorting(StepPlan& plan, std::size_t max_passes = 8) {
+  auto& qs = plan.configurations;
+  if (qs.size() < 3) return 0;
+  const std::size_t robots = qs.front().size();
+  std::size_t removed = 0;
+  struct Visit {
+    std::size_t begin;
+    std::size_t end;
+    std::size_t robot;
+  };
+  std::vector<std::pair<common::StationIndex, Visit>> visits;
+  for (std::size_t pass = 0; pass < max_passes; ++pass) {
+    visits.clear();
+    for (std::size_t r = 0; r < robots; ++r) {
+      for (std::size_t t = 0; t < qs.size(); ++t) {
+        if (t > 0 && qs[t][r] == qs[t - 1][r]) {
+          visits.back().second.end = t;
+        } else {
+          visits.push_back({qs[t][r], Visit{t, t, r}});
+        }
+      }
+    }
+    std::sort(visits.begin(), visits.end(), [](const auto& a, const auto& b) {
+      return std::tie(a.first, a.second.begin) < std::tie(b.first, b.second.begin);
+    });
+    std::vector<std::vector<std::tuple<std::size_t, std::size_t, common::StationIndex>>> gaps(robots);
+    for (std::size_t i = 1; i < visits.size(); ++i) {
+      const auto& [s0, a] = visits[i - 1];
+      const auto& [s1, b] = visits[i];
+      if (s0 == s1 && a.robot == b.robot && b.begin > a.end + 1) gaps[a.robot].emplace_back(a.end, b.begin, s0);
+    }
+    std::size_t merged = 0;
+    std::vector<std::pair<std::size_t, std::size_t>> taken;
+    for (std::size_t r = 0; r < robots; ++r) {
+      auto& mine = gaps[r];
+      std::sort(mine.begin(), mine.end(), [](const auto& x, const auto& y) {
+        return std::get<1>(x) - std::get<0>(x) > std::get<1>(y) - std::get<0>(y);
+      });
+      taken.clear();
+      for (const auto& [from, to, station] : mine) {
+        const bool overlaps = std::any_of(taken.begin(), taken.end(), [&](const auto& t) {
+          return from < t.second && t.first < to;
+        });
+        if (overlaps) continue;
+        taken.emplace_back(from, to);
+        for (std::size_t t = from + 1; t < to; ++t) qs[t][r] = station;
+        ++merged;
+      }
+    }
+    removed += merged;
+    if (merged == 0) break;
+  }
+  while (qs.size() >= 2 && qs[qs.size() - 1] == qs[qs.size() - 2]) qs.pop_back();
+  return removed;
+}
+
+TEST(ConfigSpaceSolverTest, RemoveReturnsMatchesTheSortingReferenceOnRawPlans) {
+  // Raw LaCAM and PIBT plans (full of out-and-back moves) on a ring with
+  // spurs and on an open grid: the sweep removes exactly what sorting every
+  // visit by station removed, and the result keeps the step rules.
+  const track::TrackMap ring = test::ringWithSpurs(40, 3);
+  const auto grid = gridFromRows({"..........", "..@@..@...", "..........", ".@....@@..", ".........."});
+  std::size_t removed_in_all = 0;
+  for (const track::TrackMap* map : {&ring, &grid.track}) {
+    for (std::uint32_t seed = 1; seed <= 6; ++seed) {
+      for (const bool pibt : {false, true}) {
+        SCOPED_TRACE("seed " + std::to_string(seed) + (pibt ? " pibt" : " lacam"));
+        const auto instance = test::randomInstance(*map, 16, seed);
+        ConfigSpaceOptions options = lacam(seed);
+        if (pibt) options.algorithm = ConfigSpaceAlgorithm::Pibt;
+        options.remove_returns = false;
+        const ConfigSpaceResult raw = ConfigSpaceSolver(*map).solve(instance.starts, instance.goals, options);
+        if (!raw) continue;
+        StepPlan swept = raw.plan;
+        StepPlan sorted = raw.plan;
+        const std::size_t removed = removeReturns(swept);
+        EXPECT_EQ(removed, removeReturnsBySorting(sorted));
+        EXPECT_EQ(swept.configurations, sorted.configurations);
+        const auto problems = stepRuleViolations(*map, swept, instance.starts, instance.goals);
+        EXPECT_TRUE(problems.empty()) << problems.front();
+        removed_in_all += removed;
+      }
+    }
+  }
+  EXPECT_GT(removed_in_all, 0u);  // the comparison saw returns to remove
 }
 
 TEST(ConfigSpaceSolverTest, RemoveReturnsDropsAnOutAndBackNobodyNeeded) {
