@@ -19,14 +19,6 @@ using common::Time;
 
 namespace {
 
-void recomputeLatestOut(std::vector<StationHold>& holds, std::size_t from) {
-  Time latest = from == 0 ? -kInfiniteTime : holds[from - 1].latest_out;
-  for (std::size_t i = from; i < holds.size(); ++i) {
-    latest = std::max(latest, holds[i].t_out);
-    holds[i].latest_out = latest;
-  }
-}
-
 void recomputeLatestExit(std::vector<SegmentPassage>& lane, std::size_t from) {
   Time latest = from == 0 ? -kInfiniteTime : lane[from - 1].latest_exit;
   for (std::size_t i = from; i < lane.size(); ++i) {
@@ -40,7 +32,9 @@ void recomputeLatestExit(std::vector<SegmentPassage>& lane, std::size_t from) {
 ReservationTable::ReservationTable(const track::TrackMap& map, const track::Kinematics& kinematics)
     : map_(&map), model_(kinematics) {
   stations_.resize(map.stationCount());
+  gap_keys_.resize(map.stationCount());
   lanes_.resize(2 * map.segmentCount());
+  lane_enters_.resize(2 * map.segmentCount());
   segment_a_.reserve(map.segmentCount());
   capacity_.reserve(map.segmentCount());
   for (const track::Segment& segment : map.segments()) {
@@ -51,14 +45,36 @@ ReservationTable::ReservationTable(const track::TrackMap& map, const track::Kine
 
 // ------------------------------------------------------------------ updates --
 
+void ReservationTable::refreshLatestOut(StationIndex station, std::size_t from) {
+  auto& holds = stations_[station];
+  auto& keys = gap_keys_[station];
+  Time latest = from == 0 ? -kInfiniteTime : holds[from - 1].latest_out;
+  for (std::size_t i = from; i < holds.size(); ++i) {
+    latest = std::max(latest, holds[i].t_out);
+    holds[i].latest_out = latest;
+    keys[i].latest_out = latest;
+  }
+}
+
 void ReservationTable::insertHold(StationIndex station, const StationHold& hold) {
   auto& holds = stations_[station];
-  const auto it = std::upper_bound(holds.begin(), holds.end(), hold.t_in,
-                                   [](Time t, const StationHold& h) { return t < h.t_in; });
-  const auto index = static_cast<std::size_t>(it - holds.begin());
-  holds.insert(it, hold);
-  recomputeLatestOut(holds, index);
+  auto& keys = gap_keys_[station];
+  const auto it = std::upper_bound(keys.begin(), keys.end(), hold.t_in,
+                                   [](Time t, const GapKey& k) { return t < k.t_in; });
+  const auto index = static_cast<std::size_t>(it - keys.begin());
+  holds.insert(holds.begin() + static_cast<std::ptrdiff_t>(index), hold);
+  keys.insert(it, GapKey{hold.t_in, 0.0});
+  refreshLatestOut(station, index);
   ++hold_count_;
+}
+
+void ReservationTable::eraseHoldAt(StationIndex station, std::size_t index) {
+  auto& holds = stations_[station];
+  auto& keys = gap_keys_[station];
+  holds.erase(holds.begin() + static_cast<std::ptrdiff_t>(index));
+  keys.erase(keys.begin() + static_cast<std::ptrdiff_t>(index));
+  refreshLatestOut(station, index);
+  --hold_count_;
 }
 
 void ReservationTable::eraseHold(StationIndex station, Time t_in, RobotId robot, HoldKind kind) {
@@ -67,10 +83,7 @@ void ReservationTable::eraseHold(StationIndex station, Time t_in, RobotId robot,
                              [](const StationHold& h, Time t) { return h.t_in < t; });
   for (; it != holds.end() && it->t_in == t_in; ++it) {
     if (it->robot == robot && it->kind == kind) {
-      const auto index = static_cast<std::size_t>(it - holds.begin());
-      holds.erase(it);
-      recomputeLatestOut(holds, index);
-      --hold_count_;
+      eraseHoldAt(station, static_cast<std::size_t>(it - holds.begin()));
       return;
     }
   }
@@ -83,6 +96,8 @@ void ReservationTable::insertPassage(SegmentIndex segment, std::uint8_t directio
                                    [](Time t, const SegmentPassage& p) { return t < p.enter; });
   const auto index = static_cast<std::size_t>(it - lane.begin());
   lane.insert(it, passage);
+  auto& enters = lane_enters_[2 * segment + direction];
+  enters.insert(enters.begin() + static_cast<std::ptrdiff_t>(index), passage.enter);
   recomputeLatestExit(lane, index);
   ++passage_count_;
 }
@@ -95,6 +110,8 @@ void ReservationTable::erasePassage(const PassageKey& key, RobotId robot) {
     if (it->robot == robot) {
       const auto index = static_cast<std::size_t>(it - lane.begin());
       lane.erase(it);
+      auto& enters = lane_enters_[2 * key.segment + key.direction];
+      enters.erase(enters.begin() + static_cast<std::ptrdiff_t>(index));
       recomputeLatestExit(lane, index);
       --passage_count_;
       return;
@@ -237,10 +254,7 @@ bool ReservationTable::release(RobotId robot) {
                               [](const StationHold& x, Time t) { return x.t_in < t; });
     for (; h != holds.end() && h->t_in == key.t_in; ++h) {
       if (h->robot == robot && h->kind != HoldKind::Closure) {
-        const auto index = static_cast<std::size_t>(h - holds.begin());
-        holds.erase(h);
-        recomputeLatestOut(holds, index);
-        --hold_count_;
+        eraseHoldAt(key.station, static_cast<std::size_t>(h - holds.begin()));
         break;
       }
     }
@@ -253,21 +267,21 @@ bool ReservationTable::release(RobotId robot) {
 // ------------------------------------------------------------------ queries --
 
 std::size_t ReservationTable::firstGapEndingAfter(StationIndex station, Time t) const {
-  const auto& holds = stations_[station];
-  const auto it = std::lower_bound(holds.begin(), holds.end(), t,
-                                   [](const StationHold& h, Time x) { return h.t_in < x; });
-  return static_cast<std::size_t>(it - holds.begin());
+  const auto& keys = gap_keys_[station];
+  const auto it = std::lower_bound(keys.begin(), keys.end(), t,
+                                   [](const GapKey& k, Time x) { return k.t_in < x; });
+  return static_cast<std::size_t>(it - keys.begin());
 }
 
 std::optional<std::size_t> ReservationTable::gapContaining(StationIndex station, Time t) const {
-  const auto& holds = stations_[station];
-  const auto it = std::upper_bound(holds.begin(), holds.end(), t,
-                                   [](Time x, const StationHold& h) { return x < h.t_in; });
-  auto index = static_cast<std::size_t>(it - holds.begin());
+  const auto& keys = gap_keys_[station];
+  const auto it = std::upper_bound(keys.begin(), keys.end(), t,
+                                   [](Time x, const GapKey& k) { return x < k.t_in; });
+  auto index = static_cast<std::size_t>(it - keys.begin());
   // A hold starting exactly at t leaves the gap before it (of end t) containing t.
-  if (index > 0 && holds[index - 1].t_in == t) {
+  if (index > 0 && keys[index - 1].t_in == t) {
     std::size_t first = index - 1;
-    while (first > 0 && holds[first - 1].t_in == t) --first;
+    while (first > 0 && keys[first - 1].t_in == t) --first;
     index = first;
   }
   const SafeInterval candidate = gap(station, index);
@@ -330,6 +344,10 @@ std::optional<Time> ReservationTable::earliestSegmentEntry(SegmentIndex segment,
   const std::uint8_t direction = directionOf(segment, from);
   const auto& same = lanes_[2 * segment + direction];
   const auto& opposite = lanes_[2 * segment + (direction ^ 1)];
+  // The binary searches run over the dense entry times (8 bytes an entry,
+  // not the 32 of a SegmentPassage): fewer cache lines on busy lanes.
+  const auto& same_enters = lane_enters_[2 * segment + direction];
+  const auto& opposite_enters = lane_enters_[2 * segment + (direction ^ 1)];
   const auto capacity = static_cast<std::size_t>(capacity_[segment]);
   const std::vector<SegmentClosure>* closures = nullptr;
   if (!segment_closures_.empty()) {
@@ -360,10 +378,9 @@ std::optional<Time> ReservationTable::earliestSegmentEntry(SegmentIndex segment,
     }
     // Opposite direction: no passage may meet [e, x], not even at one instant.
     if (!opposite.empty()) {
-      const auto it = std::upper_bound(opposite.begin(), opposite.end(), x + kTimeEpsilon,
-                                       [](Time t, const SegmentPassage& p) { return t < p.enter; });
-      if (it != opposite.begin()) {
-        const Time latest_exit = std::prev(it)->latest_exit;
+      const auto it = std::upper_bound(opposite_enters.begin(), opposite_enters.end(), x + kTimeEpsilon);
+      if (it != opposite_enters.begin()) {
+        const Time latest_exit = opposite[static_cast<std::size_t>(it - opposite_enters.begin()) - 1].latest_exit;
         if (latest_exit >= e - kTimeEpsilon) {
           advance(latest_exit + kClearance);
           continue;
@@ -372,9 +389,8 @@ std::optional<Time> ReservationTable::earliestSegmentEntry(SegmentIndex segment,
     }
     if (same.empty()) return e;
     // Same direction: we would sit at index k of the entry order.
-    const auto it = std::upper_bound(same.begin(), same.end(), e,
-                                     [](Time t, const SegmentPassage& p) { return t < p.enter; });
-    const auto k = static_cast<std::size_t>(it - same.begin());
+    const auto k = static_cast<std::size_t>(std::upper_bound(same_enters.begin(), same_enters.end(), e) -
+                                            same_enters.begin());
     const std::size_t n = same.size();
     // FIFO: whoever entered before must not leave after us ...
     if (k > 0 && same[k - 1].exit > x + kTimeEpsilon) {

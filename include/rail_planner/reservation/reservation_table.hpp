@@ -158,13 +158,13 @@ class ReservationTable {
   /// Number of gaps of a station (holds + 1); gap i lies before hold i. Some
   /// gaps are empty (start > end) where holds overlap. Unchecked index.
   std::size_t gapCount(common::StationIndex station) const {
-    return stations_[station].size() + 1;
+    return gap_keys_[station].size() + 1;
   }
   /// Gap i of a station: [latest t_out of holds 0..i-1, t_in of hold i]. Unchecked.
   SafeInterval gap(common::StationIndex station, std::size_t i) const {
-    const auto& holds = stations_[station];
-    return SafeInterval{i == 0 ? -common::kInfiniteTime : holds[i - 1].latest_out,
-                        i == holds.size() ? common::kInfiniteTime : holds[i].t_in};
+    const auto& keys = gap_keys_[station];
+    return SafeInterval{i == 0 ? -common::kInfiniteTime : keys[i - 1].latest_out,
+                        i == keys.size() ? common::kInfiniteTime : keys[i].t_in};
   }
   /// The first gap of a station whose end is at or after t (O(log holds)). Unchecked.
   std::size_t firstGapEndingAfter(common::StationIndex station, common::Time t) const;
@@ -241,11 +241,21 @@ class ReservationTable {
     common::Time from;
     common::Time until;
   };
+  /// What the gap queries read of a hold, 16 bytes (a StationHold is 40):
+  /// the planner's binary searches then touch fewer cache lines.
+  struct GapKey {
+    common::Time t_in;
+    common::Time latest_out;
+  };
 
   std::uint8_t directionOf(common::SegmentIndex segment, common::StationIndex from) const {
     return from == segment_a_[segment] ? 0 : 1;
   }
   void insertHold(common::StationIndex station, const StationHold& hold);
+  /// Erases hold `index` of a station (and its gap key), keeping latest_out.
+  void eraseHoldAt(common::StationIndex station, std::size_t index);
+  /// Recomputes latest_out of a station's holds and gap keys from `from` on.
+  void refreshLatestOut(common::StationIndex station, std::size_t from);
   void eraseHold(common::StationIndex station, common::Time t_in, common::RobotId robot,
                  HoldKind kind);
   void insertPassage(common::SegmentIndex segment, std::uint8_t direction,
@@ -256,7 +266,9 @@ class ReservationTable {
   const track::TrackMap* map_;
   timing::WindowModel model_;
   std::vector<std::vector<StationHold>> stations_;
+  std::vector<std::vector<GapKey>> gap_keys_;       // per station, parallel to stations_
   std::vector<std::vector<SegmentPassage>> lanes_;  // 2 per segment: [2s] a→b, [2s+1] b→a
+  std::vector<std::vector<common::Time>> lane_enters_;  // per lane, the entries, parallel to lanes_
   std::vector<common::StationIndex> segment_a_;
   std::vector<int> capacity_;
   std::vector<timing::Closure> closures_;
