@@ -20,7 +20,10 @@
 //    the rolls' mean / max (ms), conflict entries the rolls reported left
 //    (conflicts_after), the validator's violations over all windows, robots
 //    held at 500 s, and robots home / total after rolling on to 2,500 s
-//    (RAIL_PLANNER_BENCH_HOME_S=500 skips that part).
+//    with 10 robots underway faulted at 500 s and cleared at 560 s
+//    (RAIL_PLANNER_BENCH_HOME_S=500 skips that part); the knots the
+//    coordinator found and untied (fallbackTotals()) over all of it, per
+//    1,000 events (coordinate(), rolls, faults, clears).
 //
 // Every time here is the calling thread's CPU time (CLOCK_THREAD_CPUTIME_ID),
 // not wall time: the figures were taken on a shared, oversubscribed machine
@@ -74,6 +77,9 @@ double homeTime() {
   return text != nullptr ? std::atof(text) : 2500.0;
 }
 const double kHomeTime = homeTime();
+/// Robots underway at kEventTime that fault then (cleared at kEventTime +
+/// kHorizon) in the run to kHomeTime.
+constexpr std::size_t kHomeFaults = 10;
 
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -146,6 +152,9 @@ struct Rolling {
   std::size_t home = 0;           // at kHomeTime (a copy rolled on)
   std::size_t rolls_left_to_home = 0;
   std::size_t violations_to_home = 0;
+  std::size_t events = 0;        // coordinate(), rolls, faults and clears, to kHomeTime
+  std::size_t knots_found = 0;   // Coordinator::fallbackTotals() at kHomeTime
+  std::size_t knots_untied = 0;
 };
 
 void roll(coordination::Coordinator& c, double t, std::vector<double>* ms, std::size_t& left,
@@ -192,11 +201,27 @@ const Rolling* rolling(int which) {
   }
   std::mt19937 random(5);
   std::shuffle(f->underway.begin(), f->underway.end(), random);
-  // Robots home: a copy rolled on (no more events) to kHomeTime.
+  f->events = 1 + f->rolls_ms.size();  // coordinate() and the rolls so far
+  // Robots home: a copy in which kHomeFaults robots underway fault at
+  // kEventTime and are cleared a window later, rolled on to kHomeTime.
   coordination::Coordinator on = c;
+  const std::size_t faults = std::min(kHomeFaults, f->underway.size());
+  for (std::size_t i = 0; i < faults && kHomeTime > kEventTime; ++i) {
+    on.robotFault(f->underway[i], kEventTime);
+    ++f->events;
+  }
   for (double t = kEventTime + kHorizon / 2.0; t <= kHomeTime; t += kHorizon / 2.0) {
     roll(on, t, nullptr, f->rolls_left_to_home, f->violations_to_home);
+    ++f->events;
+    if (t == kEventTime + kHorizon) {
+      for (std::size_t i = 0; i < faults; ++i) {
+        on.faultCleared(f->underway[i], t);
+        ++f->events;
+      }
+    }
   }
+  f->knots_found = on.fallbackTotals().knots_found;
+  f->knots_untied = on.fallbackTotals().knots_untied;
   for (const auto& r : f->requests) {
     const auto& it = on.itinerary(r.robot);
     if (on.status(r.robot) == coordination::RobotStatus::Planned && it.goal() == r.goal &&
@@ -367,6 +392,11 @@ void BM_RollingFault(benchmark::State& state) {
   state.counters["robots"] = static_cast<double>(kRobots);
   state.counters["left_to_home"] = static_cast<double>(f->rolls_left_to_home);
   state.counters["violations_to_home"] = static_cast<double>(f->violations_to_home);
+  state.counters["events"] = static_cast<double>(f->events);
+  state.counters["knots_found"] = static_cast<double>(f->knots_found);
+  state.counters["knots_untied"] = static_cast<double>(f->knots_untied);
+  state.counters["knots_untied_per_1000_events"] =
+      f->events == 0 ? 0.0 : 1000.0 * static_cast<double>(f->knots_untied) / static_cast<double>(f->events);
 }
 
 BENCHMARK(BM_OnePlan)->ArgNames({"oht", "horizon_s"})->Args({0, 0})->Args({0, 60})->Args({1, 0})->Args({1, 60})
