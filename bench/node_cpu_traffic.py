@@ -29,7 +29,8 @@ import fab_workshop  # noqa: E402  (the same map reading and load ports as the w
 L_N, L_A, CELL_M = 0.5, 0.4, 1.0  # the kinematics fab_workshop.py writes
 HALF = (L_N + L_A) / 2.0          # the centre's distance from a station when the body touches its zone
 STRATEGIES = {ReservedPath.INITIAL: "initial", ReservedPath.DELAY_WAITING: "delay_waiting",
-              ReservedPath.REPLANNING: "replanning", ReservedPath.FORCED: "forced", ReservedPath.HOLD: "hold"}
+              ReservedPath.REPLANNING: "replanning", ReservedPath.FORCED: "forced", ReservedPath.HOLD: "hold",
+              ReservedPath.JOINT: "joint", ReservedPath.FOLLOW_ORDER: "follow_order"}
 
 
 class Fleet:

@@ -29,7 +29,8 @@ static_assert(reservation_t::PLANNED == wire::kStatusPlanned && reservation_t::H
 static_assert(reservation_t::INITIAL == wire::kStrategyInitial &&
               reservation_t::DELAY_WAITING == wire::kStrategyDelayWaiting &&
               reservation_t::REPLANNING == wire::kStrategyReplanning && reservation_t::FORCED == wire::kStrategyForced &&
-              reservation_t::HOLD == wire::kStrategyHold);
+              reservation_t::HOLD == wire::kStrategyHold && reservation_t::JOINT == wire::kStrategyJoint &&
+              reservation_t::FOLLOW_ORDER == wire::kStrategyFollowOrder);
 static_assert(reservation_t::NONE == station_visit_t::OPEN_ENDED);
 
 constexpr std::int64_t kMinUtime = std::numeric_limits<std::int64_t>::min();

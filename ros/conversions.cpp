@@ -30,7 +30,9 @@ static_assert(rail_planner::ReservedPath::INITIAL == wire::kStrategyInitial &&
               rail_planner::ReservedPath::DELAY_WAITING == wire::kStrategyDelayWaiting &&
               rail_planner::ReservedPath::REPLANNING == wire::kStrategyReplanning &&
               rail_planner::ReservedPath::FORCED == wire::kStrategyForced &&
-              rail_planner::ReservedPath::HOLD == wire::kStrategyHold);
+              rail_planner::ReservedPath::HOLD == wire::kStrategyHold &&
+              rail_planner::ReservedPath::JOINT == wire::kStrategyJoint &&
+              rail_planner::ReservedPath::FOLLOW_ORDER == wire::kStrategyFollowOrder);
 static_assert(rail_planner::DeliveryTask::PRIORITY_OF_ROBOT == 0);
 
 /// "<what>: <reason>", for errors of a time field.

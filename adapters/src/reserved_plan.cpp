@@ -57,6 +57,8 @@ int strategyCode(Strategy strategy) {
     case Strategy::Replanning: return wire::kStrategyReplanning;
     case Strategy::Forced: return wire::kStrategyForced;
     case Strategy::Hold: return wire::kStrategyHold;
+    case Strategy::Joint: return wire::kStrategyJoint;
+    case Strategy::FollowOrder: return wire::kStrategyFollowOrder;
   }
   return wire::kStrategyInitial;
 }
@@ -79,6 +81,8 @@ std::optional<Strategy> strategyFromCode(int code) {
     case wire::kStrategyReplanning: return Strategy::Replanning;
     case wire::kStrategyForced: return Strategy::Forced;
     case wire::kStrategyHold: return Strategy::Hold;
+    case wire::kStrategyJoint: return Strategy::Joint;
+    case wire::kStrategyFollowOrder: return Strategy::FollowOrder;
     default: return std::nullopt;
   }
 }

@@ -23,6 +23,8 @@ uint8 DELAY_WAITING=1 # the same route with waits at stations
 uint8 REPLANNING=2    # a new time-windowed route
 uint8 FORCED=3        # set by an event (a reported delay, a fault)
 uint8 HOLD=4          # no feasible plan: it stands
+uint8 JOINT=5         # planned jointly with others by the config-space fallback
+uint8 FOLLOW_ORDER=6  # behind a late robot in the pass order: the same route, later windows
 uint8 strategy
 
 StationVisit[] visits # in driving order; consecutive stations are joined by a segment

@@ -20,13 +20,14 @@ TEST(ReservedPlanTest, CodesMapEveryStatusAndStrategyBothWays) {
     EXPECT_EQ(statusFromCode(statusCode(status)), status);
   }
   for (const auto strategy : {Strategy::Initial, Strategy::DelayWaiting, Strategy::Replanning, Strategy::Forced,
-                              Strategy::Hold}) {
+                              Strategy::Hold, Strategy::Joint, Strategy::FollowOrder}) {
     EXPECT_EQ(strategyFromCode(strategyCode(strategy)), strategy);
   }
   EXPECT_EQ(statusCode(RobotStatus::NoRoute), wire::kStatusNoRoute);
   EXPECT_EQ(strategyCode(Strategy::DelayWaiting), wire::kStrategyDelayWaiting);
   EXPECT_FALSE(statusFromCode(5));
   EXPECT_FALSE(strategyFromCode(-1));
+  EXPECT_FALSE(strategyFromCode(7));
 }
 
 TEST(ReservedPlanTest, ACoordinatedFleetRoundTripsExactlyAndStaysConflictFree) {

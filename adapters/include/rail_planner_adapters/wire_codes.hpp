@@ -35,6 +35,8 @@ inline constexpr int kStrategyDelayWaiting = 1;
 inline constexpr int kStrategyReplanning = 2;
 inline constexpr int kStrategyForced = 3;
 inline constexpr int kStrategyHold = 4;
+inline constexpr int kStrategyJoint = 5;
+inline constexpr int kStrategyFollowOrder = 6;
 
 }  // namespace wire
 }  // namespace rail_planner_adapters
