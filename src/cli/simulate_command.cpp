@@ -1,5 +1,5 @@
 // `rail_planner simulate --config FILE [--tasks FILE | --rate PER_HOUR]
-// --robots N --hours H [--faults MTBF,MTTR] [--delays PER_HOUR[,MEAN_S]]
+// --robots N --hours H [--faults MTBF,MTTR] [--delays PER_HOUR[,MEAN_S]] [--faults-until S]
 // [--speed-noise S] [--dispatcher regret|greedy] [--horizon S] [--window T0,T1]
 // --seed S --out DIR`: runs sim::Simulator and prints its metrics table.
 // Progress goes to stderr: a bar on a terminal, plain lines otherwise. DIR
@@ -42,6 +42,7 @@ struct SimulateArguments {
   double hours = 1.0;
   std::string faults;  // "MTBF,MTTR"
   std::string delays;  // "PER_HOUR[,MEAN_S]"
+  double faults_until_s = -1.0;  // < 0: faults and delays all run long
   double speed_noise = 0.0;
   std::string dispatcher = "regret";
   double horizon_s = 0.0;
@@ -170,6 +171,7 @@ void runSimulate(const SimulateArguments& args) {
     options.faults.mtbf_s = v[0];
     options.faults.mttr_s = v.size() > 1 ? v[1] : options.faults.mttr_s;
   }
+  if (args.faults_until_s >= 0.0) options.faults.random_until_s = args.faults_until_s;
   if (!args.delays.empty()) {
     const auto v = *numbers(args.delays);
     options.faults.delays_per_hour = v[0];
@@ -260,6 +262,9 @@ void registerSimulateCommand(CLI::App& app) {
       ->check(pairOf("MTBF,MTTR", 2));
   command->add_option("--delays", args->delays, "PER_HOUR[,MEAN_S]: random station delays per robot and hour")
       ->check(pairOf("PER_HOUR[,MEAN_S]", 1));
+  command->add_option("--faults-until", args->faults_until_s,
+                      "random breakdowns and delays begin only before this simulated second (default: all run long)")
+      ->check(CLI::NonNegativeNumber);
   command->add_option("--speed-noise", args->speed_noise, "relative speed noise σ, [0, 0.5]")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 0.5));

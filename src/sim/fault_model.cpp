@@ -13,6 +13,7 @@ std::vector<std::string> FaultOptions::problems() const {
   if (!(std::isfinite(mttr_s) && mttr_s > 0.0)) out.push_back("mttr_s must be finite and > 0");
   if (!(std::isfinite(delays_per_hour) && delays_per_hour >= 0.0)) out.push_back("delays_per_hour must be finite and >= 0");
   if (!(std::isfinite(delay_mean_s) && delay_mean_s > 0.0)) out.push_back("delay_mean_s must be finite and > 0");
+  if (!(random_until_s >= 0.0)) out.push_back("random_until_s must be >= 0 (+inf: the whole run)");
   for (const ScriptedFault& f : scripted) {
     if (!(std::isfinite(f.at) && f.at >= 0.0) || !(f.repair_after_s > 0.0)) {
       out.push_back("scripted fault of robot " + std::to_string(f.robot) +
@@ -41,7 +42,9 @@ SimRandom& FaultModel::stream(common::RobotId robot) {
 
 common::Time FaultModel::nextFault(common::RobotId robot, common::Time now) {
   if (std::isinf(options_.mtbf_s)) return common::kInfiniteTime;
-  return now + stream(robot).exponential(options_.mtbf_s);
+  // Drawn whether or not it is kept, so a robot's stream is the same for any cut-off.
+  const common::Time at = now + stream(robot).exponential(options_.mtbf_s);
+  return at < options_.random_until_s ? at : common::kInfiniteTime;
 }
 
 common::Duration FaultModel::repairDuration(common::RobotId robot) {
@@ -50,7 +53,8 @@ common::Duration FaultModel::repairDuration(common::RobotId robot) {
 
 common::Time FaultModel::nextDelay(common::RobotId robot, common::Time now) {
   if (options_.delays_per_hour <= 0.0) return common::kInfiniteTime;
-  return now + stream(robot).exponential(3600.0 / options_.delays_per_hour);
+  const common::Time at = now + stream(robot).exponential(3600.0 / options_.delays_per_hour);
+  return at < options_.random_until_s ? at : common::kInfiniteTime;
 }
 
 common::Duration FaultModel::delayDuration(common::RobotId robot) {

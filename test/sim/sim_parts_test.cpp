@@ -59,6 +59,34 @@ TEST(FaultModelTest, EachRobotHasItsOwnStream) {
   EXPECT_THROW(FaultModel(o, 1), std::invalid_argument);
 }
 
+TEST(FaultModelTest, RandomFaultsAndDelaysStopAtTheCutOffWithTheSameDrawsBefore) {
+  FaultOptions o;
+  o.mtbf_s = 100.0;
+  o.delays_per_hour = 60.0;
+  FaultModel all(o, 5);
+  o.random_until_s = 250.0;
+  FaultModel cut(o, 5);
+  // The same draws up to the cut-off, none beyond it.
+  common::Time t = 0.0;
+  int before = 0;
+  for (int i = 0; i < 50; ++i) {
+    const common::Time a = all.nextFault(1, t);
+    const common::Time c = cut.nextFault(1, t);
+    if (a < 250.0) {
+      EXPECT_EQ(c, a);
+      ++before;
+    } else {
+      EXPECT_TRUE(std::isinf(c)) << a;
+    }
+    EXPECT_TRUE(std::isinf(cut.nextDelay(1, 300.0)));
+    EXPECT_TRUE(std::isfinite(all.nextDelay(1, 300.0)));
+    t = a;
+  }
+  EXPECT_GT(before, 0);
+  o.random_until_s = -1.0;
+  EXPECT_THROW(FaultModel(o, 1), std::invalid_argument);
+}
+
 TEST(TraceLineTest, FixedDecimalsEscapedStringsNullForInfinity) {
   TraceLine line(12.3456, "leg");
   line.add("robot", static_cast<std::int64_t>(3)).add("why", "a \"quoted\"\nline").add("until", common::kInfiniteTime)

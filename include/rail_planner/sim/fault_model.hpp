@@ -28,6 +28,10 @@ struct FaultOptions {
   double delays_per_hour = 0.0;
   /// Mean length of a delay, s (> 0). Exponential, at least 1 s.
   common::Duration delay_mean_s = 20.0;
+  /// Random breakdowns and delays begin only before this time, s (+inf: all
+  /// run long). After it the faults clear: what broke down is repaired and
+  /// the fleet can finish its work ("every delivery done once faults clear").
+  common::Time random_until_s = common::kInfiniteTime;
   std::vector<ScriptedFault> scripted;
 
   /// @return the problems of the options ("mttr_s must be > 0", ...), empty when usable
