@@ -52,7 +52,11 @@ TEST(LatePassTest, ALateRobotRoutedToTurnWhereItWentStraightLeavesLaterByTheSlow
   const auto kinematics = test::demoKinematics();
   const timing::WindowModel model(kinematics);
   ASSERT_GT(model.turnPass(), model.straightPass());
-  Coordinator c(map, kinematics);
+  // The paper's rule alone: following the pass order would keep robot 2 on
+  // its straight route and have robot 1 wait (FollowOrderTest covers that).
+  CoordinatorOptions options;
+  options.follow_pass_order_on_late = false;
+  Coordinator c(map, kinematics, options);
   c.coordinate({test::request(2, 2, 0, 6, "a"), test::request(1, 1, 4, 0, "b", 25.0)});
   const std::size_t w = visitOf(c, 2, 2);
   const auto before = c.itinerary(2);

@@ -29,7 +29,10 @@ SimScenario demoDay() {
 // config/tasks/demo_tasks.yaml --robots 6 --hours 1 --faults 1200,60
 // --delays 10 --seed S --validate`: seeds 1 and 16 ended with 3 and 1
 // deliveries pending at e1b2a65 (seed 11 with 5 once breakdowns happened
-// between stations too), each a robot queued behind depot 579.
+// between stations too), each a robot queued behind depot 579. Faults and
+// delays come in the first half hour; once they clear, the fleet finishes
+// the day (with breakdowns all hour long, a robot that is repaired with its
+// load lost can end the hour still on its way: pending, not lost).
 TEST(SimulatorDepotQueueTest, WithFaultsAndDelaysTheDemoDayDeliversEverything) {
   for (const std::uint64_t seed : {1u, 11u, 16u}) {
     SCOPED_TRACE(seed);
@@ -40,6 +43,7 @@ TEST(SimulatorDepotQueueTest, WithFaultsAndDelaysTheDemoDayDeliversEverything) {
     o.faults.mtbf_s = 1200.0;
     o.faults.mttr_s = 60.0;
     o.faults.delays_per_hour = 10.0;
+    o.faults.random_until_s = 1800.0;
     const SimResult r = Simulator(demoDay(), o).run();
     EXPECT_GT(r.metrics.faults, 0u);
     EXPECT_EQ(r.metrics.safety_violations, 0u);

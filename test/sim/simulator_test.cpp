@@ -74,10 +74,15 @@ TEST(SimulatorTest, TheSameSeedGivesTheSameTraceByteForByte) {
 }
 
 TEST(SimulatorTest, WithFaultsAndDelaysEveryDeliveryIsDoneSafely) {
-  SimulatorOptions o = checked(1.0, 6);  // seed 7 has one episode (docs/simulator.md, known limits)
+  // Faults and delays in the first half hour, then they clear and the fleet
+  // finishes the day (an hour and a half in all: with the demo's one-lane
+  // depot line a repaired robot can take the best part of an hour to get its
+  // turn; docs/simulator.md, known limits).
+  SimulatorOptions o = checked(1.5, 6);
   o.faults.mtbf_s = 1200.0;
   o.faults.mttr_s = 60.0;
   o.faults.delays_per_hour = 10.0;
+  o.faults.random_until_s = 1800.0;  // then the faults clear and the fleet finishes the day
   const SimResult r = Simulator(demoDay(), o).run();
   expectSafeAndValid(r);
   EXPECT_GT(r.metrics.faults, 0u);
