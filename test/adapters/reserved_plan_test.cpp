@@ -84,7 +84,7 @@ TEST(ReservedPlanTest, RejectsMalformedReservations) {
   };
   const std::vector<std::pair<ReservedPlanFields, std::string>> cases = {
       {with([](auto& f) { f.status = 9; }), "status 9 is not a status code"},
-      {with([](auto& f) { f.strategy = 5; }), "strategy 5 is not a strategy code"},
+      {with([](auto& f) { f.strategy = 7; }), "strategy 7 is not a strategy code"},
       {with([](auto& f) { f.priority = -1; }), "priority -1 < 0"},
       {with([](auto& f) { f.visits.clear(); }), "no visits"},
       {with([](auto& f) { f.visits[1].station = 99; }), "visit 1: station 99 is not a station"},
