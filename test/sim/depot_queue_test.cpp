@@ -11,19 +11,12 @@
 #include "rail_planner/sim/simulator.hpp"
 #include "rail_planner/tasks/task_loader.hpp"
 #include "rail_planner/track/workshop_loader.hpp"
+#include "sim/demo_day.hpp"
 
 namespace rail_planner::sim {
 namespace {
 
-SimScenario demoDay() {
-  SimScenario s;
-  s.workshop = track::loadWorkshopConfig(std::string(TEST_DATA_DIR) + "/workshop_demo.yaml");
-  const tasks::TaskConfig tasks =
-      tasks::loadTaskConfig(std::string(TEST_DATA_DIR) + "/tasks/demo_tasks.yaml", s.workshop);
-  s.delivery = tasks.setup;
-  s.notifications = tasks.notifications;
-  return s;
-}
+using test::demoDay;
 
 // As `rail_planner simulate --config config/workshop_demo.yaml --tasks
 // config/tasks/demo_tasks.yaml --robots 6 --hours 1 --faults 1200,60

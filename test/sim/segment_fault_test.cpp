@@ -14,6 +14,7 @@
 #include "rail_planner/sim/simulator.hpp"
 #include "rail_planner/tasks/task_loader.hpp"
 #include "rail_planner/track/workshop_loader.hpp"
+#include "sim/demo_day.hpp"
 #include "session/session_fixtures.hpp"
 
 namespace rail_planner::sim {
@@ -99,15 +100,7 @@ TEST_F(SegmentFaultModelTest, RepairedItDrivesThePlanFromTheStationAheadInItsWin
   EXPECT_EQ(robot->state().station, StationIndex{5});
 }
 
-SimScenario demoDay() {
-  SimScenario s;
-  s.workshop = track::loadWorkshopConfig(std::string(TEST_DATA_DIR) + "/workshop_demo.yaml");
-  const tasks::TaskConfig tasks =
-      tasks::loadTaskConfig(std::string(TEST_DATA_DIR) + "/tasks/demo_tasks.yaml", s.workshop);
-  s.delivery = tasks.setup;
-  s.notifications = tasks.notifications;
-  return s;
-}
+using test::demoDay;
 
 // Robot 2 sets off home from depot 579 at 0 s; at 30.5 s it is 2.9 m into
 // segment 147 (toward 585) on the single-lane aisle the depot's traffic
