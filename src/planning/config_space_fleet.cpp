@@ -215,15 +215,8 @@ MapfResult solveMapfWith(const track::MovingAiMap& map, const std::vector<track:
   const std::size_t first_failures = plan.failures;
   const double first_sum = plan.sum_of_arrivals;
   ImprovementStats improvement;
-  ImproverOptions improver_options;
-  improver_options.time_limit_s = std::min(options.improve_time_s, options.time_limit_s - first_runtime_s);
+  const ImproverOptions improver_options = mapfImproverOptions(options, first_runtime_s);
   if (options.improve_time_s > 0.0 && improver_options.time_limit_s > 0.0) {
-    improver_options.interrupt_flag = options.interrupt_flag;
-    improver_options.seed = options.seed;
-    improver_options.neighbourhood_size = options.neighbourhood_size;
-    improver_options.max_iterations = options.improve_iterations;
-    improver_options.kinds[static_cast<std::size_t>(NeighbourhoodKind::PriorityOrder)] = options.order_moves;
-    improver_options.delayed_first = true;  // pays on MAPF grids (ImproverOptions::delayed_first)
     TimeWindowPlanner planner(TimeWindowPlanner::Configuration(map.track, mapfKinematics(map.cell_m)));
     improvement = PlanImprover(planner).improve(requests, plan, improver_options);
   }

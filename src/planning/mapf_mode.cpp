@@ -62,6 +62,18 @@ double MapfResult::socRatio() const {
   return static_cast<double>(soc) / static_cast<double>(sum_of_shortest);
 }
 
+ImproverOptions mapfImproverOptions(const MapfOptions& options, double first_runtime_s) {
+  ImproverOptions improver_options;
+  improver_options.time_limit_s = std::min(options.improve_time_s, options.time_limit_s - first_runtime_s);
+  improver_options.interrupt_flag = options.interrupt_flag;
+  improver_options.seed = options.seed;
+  improver_options.neighbourhood_size = options.neighbourhood_size;
+  improver_options.max_iterations = options.improve_iterations;
+  improver_options.kinds[static_cast<std::size_t>(NeighbourhoodKind::PriorityOrder)] = options.order_moves;
+  improver_options.delayed_first = true;  // pays on MAPF grids (ImproverOptions::delayed_first)
+  return improver_options;
+}
+
 std::vector<Request> mapfRequests(const track::MovingAiMap& map,
                                   const std::vector<track::ScenarioAgent>& agents) {
   std::vector<Request> requests;
@@ -103,15 +115,7 @@ MapfResult solveMapf(const track::MovingAiMap& map, const std::vector<track::Sce
   const double first_sum = plan.sum_of_arrivals;
   ImprovementStats improvement;
   if (options.improve_time_s > 0.0) {
-    ImproverOptions improver_options;
-    improver_options.time_limit_s =
-        std::min(options.improve_time_s, options.time_limit_s - first_runtime_s);
-    improver_options.interrupt_flag = options.interrupt_flag;
-    improver_options.seed = options.seed;
-    improver_options.neighbourhood_size = options.neighbourhood_size;
-    improver_options.max_iterations = options.improve_iterations;
-    improver_options.kinds[static_cast<std::size_t>(NeighbourhoodKind::PriorityOrder)] = options.order_moves;
-    improver_options.delayed_first = true;  // pays on MAPF grids (ImproverOptions::delayed_first)
+    const ImproverOptions improver_options = mapfImproverOptions(options, first_runtime_s);
     if (improver_options.time_limit_s > 0.0) {
       improvement = PlanImprover(planner.planner()).improve(requests, plan, improver_options);
     }

@@ -94,6 +94,18 @@ struct MapfOptions {
   OrderRule order_rule = OrderRule::ShortestFirst;
 };
 
+/**
+ * The anytime improver's options for a MAPF plan, as both MAPF entry points
+ * (solveMapf, solveMapfWith) use them: the improvement budget cut to what is
+ * left of the overall time limit, the seed, neighbourhood size, iteration
+ * cap and interrupt of `options`; order moves as asked; the delayed robot
+ * first (it pays on MAPF grids).
+ * @param options the MAPF options
+ * @param first_runtime_s what the first solution took, s
+ * @return the options; time_limit_s <= 0 means no time is left to improve
+ */
+ImproverOptions mapfImproverOptions(const MapfOptions& options, double first_runtime_s);
+
 /// One agent of a MAPF solution.
 struct MapfAgentResult {
   std::size_t id = 0;          ///< index in the scenario (0-based)
