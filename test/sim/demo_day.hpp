@@ -6,6 +6,7 @@
 // first 300 s, 6 robots).
 #include <string>
 
+#include "rail_planner/sim/fault_model.hpp"
 #include "rail_planner/sim/sim_scenario.hpp"
 #include "rail_planner/tasks/task_loader.hpp"
 #include "rail_planner/track/workshop_loader.hpp"
@@ -20,6 +21,15 @@ inline SimScenario demoDay() {
   s.delivery = tasks.setup;
   s.notifications = tasks.notifications;
   return s;
+}
+
+/// The faulty day the tests run (`--faults 1200,60 --delays 10`): a
+/// breakdown every 20 min per robot, repaired in a minute, and 10 random
+/// station delays per robot and hour.
+inline void withDemoFaults(FaultOptions& faults) {
+  faults.mtbf_s = 1200.0;
+  faults.mttr_s = 60.0;
+  faults.delays_per_hour = 10.0;
 }
 
 }  // namespace rail_planner::sim::test

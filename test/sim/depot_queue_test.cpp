@@ -33,9 +33,7 @@ TEST(SimulatorDepotQueueTest, WithFaultsAndDelaysTheDemoDayDeliversEverything) {
     o.hours = 1.0;
     o.seed = seed;
     o.validate_plans = true;
-    o.faults.mtbf_s = 1200.0;
-    o.faults.mttr_s = 60.0;
-    o.faults.delays_per_hour = 10.0;
+    test::withDemoFaults(o.faults);
     o.faults.random_until_s = 1800.0;
     const SimResult r = Simulator(demoDay(), o).run();
     EXPECT_GT(r.metrics.faults, 0u);

@@ -168,9 +168,7 @@ TEST(SimulatorSegmentFaultTest, ARobotRepairedInAZoneItWasLeavingAnnouncesItsLag
   o.hours = 1.0;
   o.seed = 18;
   o.validate_plans = true;
-  o.faults.mtbf_s = 1200.0;
-  o.faults.mttr_s = 60.0;
-  o.faults.delays_per_hour = 10.0;
+  test::withDemoFaults(o.faults);
   std::ostringstream trace;
   o.trace = &trace;
   const SimResult r = Simulator(demoDay(), o).run();

@@ -73,9 +73,7 @@ TEST(SimulatorTest, WithFaultsAndDelaysEveryDeliveryIsDoneSafely) {
   // depot line a repaired robot can take the best part of an hour to get its
   // turn; docs/simulator.md, known limits).
   SimulatorOptions o = checked(1.5, 6);
-  o.faults.mtbf_s = 1200.0;
-  o.faults.mttr_s = 60.0;
-  o.faults.delays_per_hour = 10.0;
+  test::withDemoFaults(o.faults);
   o.faults.random_until_s = 1800.0;  // then the faults clear and the fleet finishes the day
   const SimResult r = Simulator(demoDay(), o).run();
   expectSafeAndValid(r);
@@ -123,9 +121,7 @@ TEST(SimulatorTest, ARobotPlannedFromTheStationAheadEntersItsZoneOnlyInItsWindow
   for (const std::uint64_t seed : {9u, 11u, 12u}) {
     SCOPED_TRACE(seed);
     SimulatorOptions o = checked(0.1, seed);
-    o.faults.mtbf_s = 1200.0;
-    o.faults.mttr_s = 60.0;
-    o.faults.delays_per_hour = 10.0;
+    test::withDemoFaults(o.faults);
     const SimResult r = Simulator(demoDay(), o).run();
     expectSafeAndValid(r);
     EXPECT_GT(r.metrics.delays, 0u);
@@ -140,9 +136,7 @@ TEST(SimulatorTest, ARobotPlannedFromTheStationAheadEntersItsZoneOnlyInItsWindow
 // Now the coordinator adds what the slower pass takes (LatePassTest).
 TEST(SimulatorTest, ARobotLateInAZoneAndRoutedToTurnThereLeavesInItsWindow) {
   SimulatorOptions o = checked(0.16, 10);
-  o.faults.mtbf_s = 1200.0;
-  o.faults.mttr_s = 60.0;
-  o.faults.delays_per_hour = 10.0;
+  test::withDemoFaults(o.faults);
   const SimResult r = Simulator(demoDay(), o).run();
   expectSafeAndValid(r);
   EXPECT_GT(r.metrics.delays, 0u);
