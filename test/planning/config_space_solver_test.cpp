@@ -194,7 +194,9 @@ TEST(ConfigSpaceSolverTest, ClosedSegmentsAreNeverDriven) {
   const auto path = result.plan.path(0);
   EXPECT_GE(path.size(), 12u);  // 11 moves round the ring at least
   for (std::size_t t = 1; t < path.size(); ++t) {
-    if (path[t] != path[t - 1]) EXPECT_NE(*ring.findSegment(path[t - 1], path[t]), closed);
+    if (path[t] != path[t - 1]) {
+      EXPECT_NE(*ring.findSegment(path[t - 1], path[t]), closed);
+    }
   }
   solver.closeSegments({closed, *ring.findSegment(6, 7)});
   EXPECT_EQ(solver.solve({0}, {1}, lacam()).status, ConfigSpaceStatus::NoSolution);

@@ -256,7 +256,9 @@ TEST(SessionSeedTest, StartImprovesTheCoordinatorsFirstPlanWhenAsked) {
   for (const auto& q : requests) {
     const auto& it = improved.coordinator().itinerary(q.robot);
     EXPECT_EQ(it.visits.front().station, q.start);
-    if (improved.coordinator().status(q.robot) == RobotStatus::Planned) EXPECT_EQ(it.visits.back().station, q.goal);
+    if (improved.coordinator().status(q.robot) == RobotStatus::Planned) {
+      EXPECT_EQ(it.visits.back().station, q.goal);
+    }
   }
   // Events apply to the improved fleet.
   const auto& r1 = improved.coordinator().itinerary(1);
