@@ -61,9 +61,41 @@ Time MotionModel::Trajectory::lastAtOrBefore(double s_m) const {
   return common::kInfiniteTime;
 }
 
+Time MotionModel::Trajectory::firstAtOrBeyond(double s_m) const {
+  for (const auto& [t, a] : knots) {
+    if (a >= s_m - kSamePoint_m) return t;
+  }
+  return common::kInfiniteTime;
+}
+
+common::Duration MotionModel::Trajectory::drivingTime(double from_m, double to_m) const {
+  common::Duration total = 0.0;
+  for (std::size_t k = 0; k + 1 < knots.size(); ++k) {
+    const auto& [t0, a0] = knots[k];
+    const auto& [t1, a1] = knots[k + 1];
+    const double overlap = std::min(a1, to_m) - std::max(a0, from_m);
+    if (a1 <= a0 || overlap <= 0.0) continue;  // a wait, or not between the two
+    total += overlap / (a1 - a0) * (t1 - t0);
+  }
+  return total;
+}
+
 common::Duration MotionModel::lag() const {
-  if (!route_ || route_->knots.empty()) return 0.0;
-  return std::max(0.0, time_ - route_->lastAtOrBefore(s_));
+  if (!route_ || route_->knots.empty() || s_ >= route_->length_m - kSamePoint_m) return 0.0;
+  // The next instant the plan must have moved on: the rear leaving the zone
+  // its body is in, else (between zones) the front entering the next, else
+  // (in the goal's zone) the arrival. What the robot lost before (a wait of
+  // the plan cut short) is no lag as long as it can still make that instant.
+  const double h = 0.5 * (kinematics_.station_zone_m + kinematics_.robot_length_m);
+  double event = route_->length_m;
+  for (const double s_i : route_->visit_s_m) {
+    for (const double edge : {s_i - h, s_i + h}) {
+      if (edge >= s_ - kSamePoint_m && edge < event) event = edge;
+    }
+  }
+  Time planned = route_->lastAtOrBefore(event);
+  if (planned == common::kInfiniteTime) planned = route_->firstAtOrBeyond(event);  // the arrival
+  return std::max(0.0, time_ + route_->drivingTime(s_, event) - planned);
 }
 
 double MotionModel::Trajectory::speedAt(double s_m) const {

@@ -7,7 +7,10 @@
 
 #include <cmath>
 #include <optional>
+#include <random>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "coordination/fixtures.hpp"
 #include "rail_planner/session/execution_monitor.hpp"
@@ -109,6 +112,107 @@ TEST_F(MotionModelTest, ItsLagIsExactlyHowLongAgoThePlanHadItWhereItIs) {
   EXPECT_DOUBLE_EQ(robot.lag(), 4.0);  // driving on 4 s behind
   robot.advanceTo(30.0);
   EXPECT_EQ(robot.lag(), 0.0);  // parked at the goal
+}
+
+// The plan dwells 20 s at 1: window [3.5, 26.5], centre there from 5 to 25 s.
+// A delay stops the robot 0.1 m short of that centre. However long the plan
+// has waited there since, the robot still leaves on time as long as it can
+// drive the 0.1 m and the 1.5 m pass out by 26.5 s: it is not late by the dwell.
+TEST_F(MotionModelTest, HeldJustShortOfACentreWhereItsPlanDwellsItIsLateOnlyByWhatItLoses) {
+  const auto dwell = timed(map, k, 1, {0, 1, 2, 3}, 0.0, {0.0, 20.0, 0.0, 0.0});
+  ASSERT_DOUBLE_EQ(dwell.visits[1].t_out, 26.5);
+  MotionModel robot(map, k, 0, 0.0);
+  ASSERT_FALSE(robot.setReservation(dwell, 0.0));
+  robot.delay(4.9, 15.0);  // until 19.9 s, 0.1 m short of 1
+  robot.advanceTo(19.9);
+  ASSERT_DOUBLE_EQ(robot.state().arc_length_m, 4.9);
+  ASSERT_EQ(robot.state().station, 1u);
+  EXPECT_NEAR(robot.lag(), 0.0, 1e-9);  // not 15 s: the plan's wait covers it
+  // And so it is: it is centred at 20 s and its rear leaves 1 at 26.5 s, as planned.
+  robot.advanceTo(25.0);
+  EXPECT_NEAR(robot.state().arc_length_m, 5.0, 1e-9);
+  robot.advanceTo(26.5);
+  EXPECT_NEAR(robot.state().arc_length_m, 6.5, 1e-9);
+  EXPECT_NEAR(robot.lag(), 0.0, 1e-9);
+  robot.advanceTo(40.0);
+  EXPECT_TRUE(robot.state().arrived);
+
+  // Held beyond the wait (until 29.9 s) it loses 29.9 + 0.1 + 1.5 − 26.5 = 5 s
+  // on the exit, not the 25 s since the plan had it 0.1 m short of 1.
+  MotionModel longer(map, k, 0, 0.0);
+  ASSERT_FALSE(longer.setReservation(dwell, 0.0));
+  longer.delay(4.9, 25.0);
+  longer.advanceTo(29.9);
+  EXPECT_NEAR(longer.lag(), 5.0, 1e-9);
+  longer.advanceTo(31.4);
+  EXPECT_LT(longer.state().arc_length_m, 6.5 - 1e-6);
+  longer.advanceTo(31.5);  // its rear leaves 1 at 26.5 + 5 s
+  EXPECT_NEAR(longer.state().arc_length_m, 6.5, 1e-9);
+  longer.advanceTo(33.0);  // on 1-2, 5 s behind its entry into 2 (28.5 s)
+  EXPECT_NEAR(longer.lag(), 5.0, 1e-9);
+}
+
+// Whatever has held it (delays, a fault), the lag is what the model's own
+// motion then shows: driving on without stopping, its rear leaves the zone
+// its body is in (or, between zones, its front enters the next) exactly
+// lag() later than that visit's window says (never earlier).
+TEST_F(MotionModelTest, ItsLagIsHowMuchLaterItLeavesTheZoneItIsInOrEntersTheNext) {
+  const double h = 0.5 * (k.station_zone_m + k.robot_length_m);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> wait(0.0, 12.0);
+  std::uniform_real_distribution<double> hold(0.2, 9.0);
+  int in_zone = 0;
+  for (int run = 0; run < 40; ++run) {
+    const auto route = std::vector<common::StationIndex>{0, 1, 2, 3};
+    const auto dwell = timed(map, k, 1, route, 0.0, {wait(rng), wait(rng), wait(rng), 0.0});
+    MotionModel robot(map, k, 0, 0.0);
+    ASSERT_FALSE(robot.setReservation(dwell, 0.0));
+    double t = 0.0;
+    while (!robot.state().arrived && t < 200.0) {
+      t += 0.37;
+      if (std::uniform_int_distribution<int>(0, 9)(rng) == 0) {
+        if (run % 2 == 0) {
+          robot.delay(t, hold(rng));
+        } else {
+          robot.fault(t);
+          robot.repair(t + hold(rng));
+          t = robot.time();
+        }
+        continue;
+      }
+      robot.advanceTo(t);
+      if (robot.state().mode == MotionMode::Delayed || robot.state().arrived) continue;
+      const double s = robot.state().arc_length_m;
+      // The next planned instant: the exit of the zone its body is in, else the next entry.
+      std::optional<std::pair<double, common::Time>> event;
+      for (std::size_t i = 0; i < dwell.visits.size() && !event; ++i) {
+        const double s_i = 5.0 * static_cast<double>(i);
+        if (s <= s_i - h + 1e-9) {
+          event = {{s_i - h, dwell.visits[i].t_in}};
+        } else if (i + 1 < dwell.visits.size() && s <= s_i + h + 1e-9) {
+          event = {{s_i + h, dwell.visits[i].t_out}};
+          ++in_zone;
+        }
+      }
+      if (!event) continue;  // in the goal zone
+      // When it gets there, driving on: the first instant (to 1e-7 s) it has.
+      const auto there = [&](common::Time when) {
+        MotionModel copy = robot;
+        copy.advanceTo(when);
+        return copy.state().arc_length_m >= event->first - 1e-9;
+      };
+      double lo = t;
+      double hi = t + 100.0;
+      ASSERT_TRUE(there(hi));
+      while (hi - lo > 1e-7) {
+        const double mid = 0.5 * (lo + hi);
+        (there(mid) ? hi : lo) = mid;
+      }
+      EXPECT_GE(hi, event->second - 1e-6) << "run " << run << " t " << t;  // never early
+      EXPECT_NEAR(robot.lag(), std::max(0.0, hi - event->second), 1e-6) << "run " << run << " t " << t;
+    }
+  }
+  EXPECT_GT(in_zone, 100);  // the zones were sampled, not only the segments
 }
 
 TEST_F(MotionModelTest, ADelayStopsItAndMakesItLate) {

@@ -195,11 +195,18 @@ class MotionModel {
   MotionState state() const;
 
   /**
-   * How far behind its reservation's own motion it is, exactly: now minus
-   * the last instant the reservation has its centre no further than it is
-   * (0 without a reservation, when on time or at the end). Unlike
-   * MotionState::delay_s (the execution monitor's verdict, which allows
-   * half a station zone in space) this allows nothing.
+   * How much later than its reservation it makes the next instant the plan
+   * has it move on, driving on from now at the planned speeds without
+   * stopping: its rear leaving the station zone its body is in (the visit's
+   * t_out), or, between zones, its front entering the next one (t_in), or,
+   * in the goal's zone, its centre arriving. 0 without a reservation, when
+   * it can make that instant, or at the end. So a robot held short of a
+   * station centre where its plan dwells is late only by what the dwell
+   * cannot absorb, not by the dwell (how long ago the plan had it where it
+   * is, which is never less). It counts neither the rest of a running
+   * delay, nor a fault, nor a stop line: it is the lag if it drove on now.
+   * Unlike MotionState::delay_s (the execution monitor's verdict, which
+   * allows half a station zone in space) this allows nothing.
    * @return the lag, s, >= 0
    */
   common::Duration lag() const;
@@ -242,6 +249,10 @@ class MotionModel {
     double at(common::Time t) const;
     /// The last time the plan has the centre at or before s (+inf: up to the end).
     common::Time lastAtOrBefore(double s_m) const;
+    /// The first time the plan has the centre at or beyond s (+inf: never).
+    common::Time firstAtOrBeyond(double s_m) const;
+    /// The plan's time from s = from to s = to without its waits (driving at the planned speeds).
+    common::Duration drivingTime(double from_m, double to_m) const;
     /// The planned speed where the centre is at s (skipping waits), 0 at the end.
     double speedAt(double s_m) const;
   };
