@@ -80,7 +80,10 @@ common::Duration MotionModel::Trajectory::drivingTime(double from_m, double to_m
   return total;
 }
 
-common::Duration MotionModel::lag() const {
+common::Duration MotionModel::lag(common::Duration stand_s) const {
+  if (!(std::isfinite(stand_s) && stand_s >= 0.0)) {
+    throw std::invalid_argument("[MotionModel::lag] stand_s must be finite and >= 0, got " + std::to_string(stand_s));
+  }
   if (!route_ || route_->knots.empty() || s_ >= route_->length_m - kSamePoint_m) return 0.0;
   // The next instant the plan must have moved on: the rear leaving the zone
   // its body is in, else (between zones) the front entering the next, else
@@ -95,7 +98,7 @@ common::Duration MotionModel::lag() const {
   }
   Time planned = route_->lastAtOrBefore(event);
   if (planned == common::kInfiniteTime) planned = route_->firstAtOrBeyond(event);  // the arrival
-  return std::max(0.0, time_ + route_->drivingTime(s_, event) - planned);
+  return std::max(0.0, time_ + stand_s + route_->drivingTime(s_, event) - planned);
 }
 
 double MotionModel::Trajectory::speedAt(double s_m) const {

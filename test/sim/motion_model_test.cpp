@@ -128,6 +128,8 @@ TEST_F(MotionModelTest, HeldJustShortOfACentreWhereItsPlanDwellsItIsLateOnlyByWh
   ASSERT_DOUBLE_EQ(robot.state().arc_length_m, 4.9);
   ASSERT_EQ(robot.state().station, 1u);
   EXPECT_NEAR(robot.lag(), 0.0, 1e-9);  // not 15 s: the plan's wait covers it
+  EXPECT_NEAR(robot.lag(5.0), 0.0, 1e-9);  // so would 5 s more
+  EXPECT_NEAR(robot.lag(6.0), 1.0, 1e-9);  // but not 6 s
   // And so it is: it is centred at 20 s and its rear leaves 1 at 26.5 s, as planned.
   robot.advanceTo(25.0);
   EXPECT_NEAR(robot.state().arc_length_m, 5.0, 1e-9);
@@ -153,9 +155,10 @@ TEST_F(MotionModelTest, HeldJustShortOfACentreWhereItsPlanDwellsItIsLateOnlyByWh
 }
 
 // Whatever has held it (delays, a fault), the lag is what the model's own
-// motion then shows: driving on without stopping, its rear leaves the zone
-// its body is in (or, between zones, its front enters the next) exactly
-// lag() later than that visit's window says (never earlier).
+// motion then shows: driving on without stopping (or after standing a
+// while), its rear leaves the zone its body is in (or, between zones, its
+// front enters the next) exactly lag() (lag(stand)) later than that visit's
+// window says, never earlier.
 TEST_F(MotionModelTest, ItsLagIsHowMuchLaterItLeavesTheZoneItIsInOrEntersTheNext) {
   const double h = 0.5 * (k.station_zone_m + k.robot_length_m);
   std::mt19937_64 rng(5);
@@ -195,21 +198,25 @@ TEST_F(MotionModelTest, ItsLagIsHowMuchLaterItLeavesTheZoneItIsInOrEntersTheNext
         }
       }
       if (!event) continue;  // in the goal zone
-      // When it gets there, driving on: the first instant (to 1e-7 s) it has.
-      const auto there = [&](common::Time when) {
-        MotionModel copy = robot;
-        copy.advanceTo(when);
-        return copy.state().arc_length_m >= event->first - 1e-9;
-      };
-      double lo = t;
-      double hi = t + 100.0;
-      ASSERT_TRUE(there(hi));
-      while (hi - lo > 1e-7) {
-        const double mid = 0.5 * (lo + hi);
-        (there(mid) ? hi : lo) = mid;
+      // When it gets there, standing `stand` first, then driving on: the first instant (to 1e-7 s) it has.
+      for (const double stand : {0.0, hold(rng)}) {
+        const auto there = [&](common::Time when) {
+          MotionModel copy = robot;
+          if (stand > 0.0) copy.delay(t, stand);
+          copy.advanceTo(when);
+          return copy.state().arc_length_m >= event->first - 1e-9;
+        };
+        double lo = t;
+        double hi = t + 100.0;
+        ASSERT_TRUE(there(hi));
+        while (hi - lo > 1e-7) {
+          const double mid = 0.5 * (lo + hi);
+          (there(mid) ? hi : lo) = mid;
+        }
+        EXPECT_GE(hi, event->second - 1e-6) << "run " << run << " t " << t;  // never early
+        EXPECT_NEAR(robot.lag(stand), std::max(0.0, hi - event->second), 1e-6)
+            << "run " << run << " t " << t << " stand " << stand;
       }
-      EXPECT_GE(hi, event->second - 1e-6) << "run " << run << " t " << t;  // never early
-      EXPECT_NEAR(robot.lag(), std::max(0.0, hi - event->second), 1e-6) << "run " << run << " t " << t;
     }
   }
   EXPECT_GT(in_zone, 100);  // the zones were sampled, not only the segments
@@ -516,6 +523,8 @@ TEST_F(MotionModelTest, BadArgumentsThrow) {
   EXPECT_THROW(robot.advanceTo(4.0), std::invalid_argument);
   EXPECT_THROW(robot.delay(6.0, 0.0), std::invalid_argument);
   EXPECT_THROW(robot.fault(std::nan("")), std::invalid_argument);
+  EXPECT_THROW(robot.lag(-1.0), std::invalid_argument);
+  EXPECT_THROW(robot.lag(std::nan("")), std::invalid_argument);
   EXPECT_EQ(robot.time(), 5.0);
 }
 

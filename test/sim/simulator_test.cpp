@@ -86,6 +86,32 @@ TEST(SimulatorTest, WithFaultsAndDelaysEveryDeliveryIsDoneSafely) {
   EXPECT_EQ(r.completions.size(), 15u);
 }
 
+// A delay is announced as the lag it leaves the robot with at the exit of
+// the zone it is held in (MotionModel::lag(stand)): a stop the plan's wait
+// there absorbs (loading, unloading, its turn at a depot) is no late event,
+// and the robot still leaves in its window.
+TEST(SimulatorTest, ADelayThePlansWaitAbsorbsIsNoLateEventAndStaysSafe) {
+  SimulatorOptions o = checked(1.0, 3);
+  o.faults.delays_per_hour = 30.0;
+  std::ostringstream trace;
+  o.trace = &trace;
+  const SimResult r = Simulator(demoDay(), o).run();
+  expectSafeAndValid(r);
+  EXPECT_EQ(r.metrics.deliveries_done, 15u);
+  std::istringstream lines(trace.str());
+  std::string line;
+  int delays = 0;
+  int absorbed = 0;
+  while (std::getline(lines, line)) {
+    if (line.find("\"type\":\"delay\"") == std::string::npos) continue;
+    ++delays;
+    if (line.find("\"announced_s\":0.000") != std::string::npos) ++absorbed;
+  }
+  EXPECT_EQ(static_cast<std::size_t>(delays), r.metrics.delays);
+  EXPECT_GT(absorbed, 0);
+  EXPECT_LT(absorbed, delays);
+}
+
 TEST(SimulatorTest, ARobotBrokenDownForGoodIsRoutedAroundAndItsDeliveriesGoToOthers) {
   SimulatorOptions o = checked(1.0, 5);
   o.faults.scripted.push_back({2, 60.0, common::kInfiniteTime});

@@ -196,20 +196,23 @@ class MotionModel {
 
   /**
    * How much later than its reservation it makes the next instant the plan
-   * has it move on, driving on from now at the planned speeds without
-   * stopping: its rear leaving the station zone its body is in (the visit's
-   * t_out), or, between zones, its front entering the next one (t_in), or,
-   * in the goal's zone, its centre arriving. 0 without a reservation, when
-   * it can make that instant, or at the end. So a robot held short of a
-   * station centre where its plan dwells is late only by what the dwell
-   * cannot absorb, not by the dwell (how long ago the plan had it where it
-   * is, which is never less). It counts neither the rest of a running
-   * delay, nor a fault, nor a stop line: it is the lag if it drove on now.
-   * Unlike MotionState::delay_s (the execution monitor's verdict, which
-   * allows half a station zone in space) this allows nothing.
+   * has it move on, if it stands `stand_s` seconds where it is and then
+   * drives on at the planned speeds without stopping: its rear leaving the
+   * station zone its body is in (the visit's t_out), or, between zones, its
+   * front entering the next one (t_in), or, in the goal's zone, its centre
+   * arriving. 0 without a reservation, when it can make that instant, or at
+   * the end. So a robot held short of a station centre where its plan
+   * dwells is late only by what the dwell cannot absorb, not by the dwell
+   * (how long ago the plan had it where it is, which is never less). It
+   * counts neither the rest of a running delay, nor a fault, nor a stop
+   * line beyond `stand_s`. Unlike MotionState::delay_s (the execution
+   * monitor's verdict, which allows half a station zone in space) this
+   * allows nothing.
+   * @param stand_s how long it stands first (a delay it is about to take), >= 0
    * @return the lag, s, >= 0
+   * @throw std::invalid_argument on a stand_s that is not finite and >= 0
    */
-  common::Duration lag() const;
+  common::Duration lag(common::Duration stand_s = 0.0) const;
 
   bool faulted() const { return faulted_; }
   bool hasReservation() const { return itinerary_.has_value(); }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -16,6 +17,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 /// A new plan's lag the robot announces at once (s).
 constexpr double kLagToAnnounce_s = 0.5;
+/// A delay whose lag is no more than this (s) is absorbed by the plan's wait (rounding).
+constexpr double kAbsorbed_s = 1e-6;
 
 double msSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -488,17 +491,21 @@ void SimRun::tryDelay(Bot& b, common::Time t) {
   const MotionState s = b.model->state();
   // One delay at a time: a delay drawn while one runs holds at a later station.
   if (s.station == common::kNoStation || s.arrived || !s.on_route || s.mode == MotionMode::Delayed) return;
-  // The robot knows how long it stops, and how far behind its plan it already is.
-  const common::Duration announced = b.pending_delay_s + b.model->lag();
+  // The robot knows how long it stops, and so how much later than planned it
+  // leaves the zone it is in: a stop its plan's wait there absorbs is no late event.
+  const common::Duration announced = b.model->lag(b.pending_delay_s);
   const auto start = Clock::now();
-  const session::SessionResult r = session_.robotLate(b.spec.id, s.station, announced, t);
-  if (!r.applied()) return;  // not a station of its remaining route: the next one
+  std::optional<session::SessionResult> r;
+  if (announced > kAbsorbed_s) {
+    r = session_.robotLate(b.spec.id, s.station, announced, t);
+    if (!r->applied()) return;  // not a station of its remaining route: the next one
+  }
   b.model->delay(t, b.pending_delay_s);
   ++m_.delays;
   trace_.write(TraceLine(t, "delay").add("robot", b.spec.id).add("station", session_.map().station(s.station).id)
-                   .add("delay_s", b.pending_delay_s).add("announced_s", announced));
+                   .add("delay_s", b.pending_delay_s).add("announced_s", r ? announced : 0.0));
   b.pending_delay_s = 0.0;
-  took(r, b.spec.id, t, msSince(start), nullptr);
+  if (r) took(*r, b.spec.id, t, msSince(start), nullptr);
 }
 
 void SimRun::announceLag(Bot& b, common::Time t) {
