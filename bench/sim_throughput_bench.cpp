@@ -20,9 +20,14 @@
 // pipeline, so short runs understate the steady throughput; compare the two
 // dispatchers within a row, not rows of different lengths.
 // Each run is one iteration (the simulation is deterministic for its seed).
+// RAIL_PLANNER_BENCH_SIM_TRACE=DIR writes each run's trace (JSON lines) to
+// DIR/<layout>_<robots>_<dispatcher>.jsonl, to trace one row (pick it with
+// --benchmark_filter) without the whole program.
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <random>
@@ -109,6 +114,17 @@ void BM_Simulate(benchmark::State& state) {
   o.dispatch_max_evaluations = 20000;
   o.dispatch_max_rounds = 5;
   if (robots >= 200) o.horizon_s = 60.0;
+  std::ofstream trace;
+  if (const char* dir = std::getenv("RAIL_PLANNER_BENCH_SIM_TRACE")) {
+    const std::string path = std::string(dir) + "/" + (state.range(0) == 0 ? "demo" : "fab") + "_" +
+                             std::to_string(robots) + "_" + (state.range(2) == 0 ? "dispatcher" : "greedy") + ".jsonl";
+    trace.open(path);
+    if (!trace) {
+      state.SkipWithError(("cannot write " + path).c_str());
+      return;
+    }
+    o.trace = &trace;
+  }
   sim::SimResult r;
   for (auto _ : state) r = sim::Simulator(scenario, o).run();
   const sim::SimMetrics& m = r.metrics;
