@@ -15,6 +15,8 @@
 #include "coordination/internal/knots.hpp"
 #include "fixtures/track_fixtures.hpp"
 #include "rail_planner/coordination/coordinator.hpp"
+#include "rail_planner/timing/route_timing.hpp"
+#include "rail_planner/timing/window_model.hpp"
 #include "rail_planner/validation/validator.hpp"
 
 namespace rail_planner::coordination {
@@ -208,10 +210,46 @@ TEST(JointFallbackTest, AKnotAfterAFaultIsUntiedOnceItClears) {
 
 // ------------------------------------------------- random fleets ----
 
+/// A robot the fallback re-plans while it stands centred in a zone its old
+/// plan passes (past the entry half of its pass there, not yet on its way
+/// out) leaves that zone no sooner than it can from standing: the rest of
+/// its new pass there (WindowModel::exitFromCentre: half a turn when it
+/// turns or reverses there), as sim::MotionModel drives it. Counts the
+/// robots checked.
+void expectJointExitsFromStanding(const Coordinator& c, const std::map<RobotId, timing::Itinerary>& before,
+                                  const EventResult& result, Time t, const std::string& where, std::size_t& checked) {
+  const timing::WindowModel model(c.kinematics());
+  for (const RobotChange& change : result.changes) {
+    if (change.strategy != Strategy::Joint) continue;
+    const auto old = before.find(change.robot);
+    if (old == before.end()) continue;
+    const auto& was = old->second.visits;
+    const timing::Itinerary& now = c.itinerary(change.robot);
+    const auto was_route = old->second.route();
+    const auto now_route = now.route();
+    for (std::size_t k = 1; k + 1 < was.size() && k + 1 < now.visits.size(); ++k) {
+      const timing::PassKind was_pass = timing::passKindAt(c.map(), c.kinematics(), was_route, k);
+      if (t < was[k].t_in + 0.5 * model.passDuration(was_pass) || t > was[k].t_out - model.exitFromCentre(was_pass)) {
+        continue;
+      }
+      // Centred at visit k at t; the new plan keeps it there from the same entry.
+      if (now.visits[k].station != was[k].station || now.visits[k].t_in != was[k].t_in) break;
+      const timing::PassKind pass = timing::passKindAt(c.map(), c.kinematics(), now_route, k);
+      ++checked;
+      EXPECT_GE(now.visits[k].t_out + 1e-9, t + model.exitFromCentre(pass))
+          << where << ": robot " << change.robot << " stands at station " << c.map().station(was[k].station).id
+          << " at " << t << " and is planned to leave it as a " << timing::toString(pass) << " at "
+          << now.visits[k].t_out;
+      break;
+    }
+  }
+}
+
 /// Random faults and clears on a random track, whole plans or a rolling
 /// horizon; the validator after every event; once every fault is cleared
 /// (and, windowed, the window rolled on), every robot is planned home.
-void randomFaults(std::uint32_t seed, double horizon_s) {
+/// (`standing`: the robots expectJointExitsFromStanding() checked.)
+void randomFaults(std::uint32_t seed, double horizon_s, std::size_t& standing) {
   std::mt19937 rng(seed);
   const auto map = rail_planner::test::randomLatticeTrack(seed, 5, 6, 0.15);
   const std::string where0 = "seed " + std::to_string(seed);
@@ -248,6 +286,7 @@ void randomFaults(std::uint32_t seed, double horizon_s) {
     }
     ASSERT_NO_FATAL_FAILURE(check(where)) << test::explain(result, map);
     ASSERT_NO_FATAL_FAILURE(expectUntouched(c, before, result, where));
+    expectJointExitsFromStanding(c, before, result, t, where, standing);
     if (windowed) {
       c.advanceHorizon(t);
       ASSERT_NO_FATAL_FAILURE(check(where + " roll"));
@@ -270,17 +309,21 @@ void randomFaults(std::uint32_t seed, double horizon_s) {
 }
 
 TEST(JointFallbackTest, RandomFleetsWithFaultsGetEveryoneHome) {
+  std::size_t standing = 0;
   for (std::uint32_t seed = 1; seed <= 12; ++seed) {
     SCOPED_TRACE(seed);
-    randomFaults(seed, common::kInfiniteTime);
+    randomFaults(seed, common::kInfiniteTime, standing);
   }
+  EXPECT_GT(standing, 0u) << "no jointly re-planned robot stood in a zone";
 }
 
 TEST(JointFallbackTest, RandomFleetsWithFaultsGetEveryoneHomeWithARollingHorizon) {
+  std::size_t standing = 0;
   for (std::uint32_t seed = 1; seed <= 12; ++seed) {
     SCOPED_TRACE(seed);
-    randomFaults(seed, 60.0);
+    randomFaults(seed, 60.0, standing);
   }
+  EXPECT_GT(standing, 0u) << "no jointly re-planned robot stood in a zone";
 }
 
 TEST(JointFallbackTest, OffByOptionNothingChanges) {

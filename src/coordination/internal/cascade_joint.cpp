@@ -21,6 +21,7 @@
 #include "coordination/internal/knots.hpp"
 #include "rail_planner/planning/config_space_solver.hpp"
 #include "rail_planner/planning/config_space_timing.hpp"
+#include "rail_planner/timing/route_timing.hpp"
 
 namespace rail_planner::coordination::internal {
 
@@ -321,13 +322,25 @@ void Cascade::jointFallback(EventContext& cx) {
     // The timing takes every member as starting from standing; one driving
     // through its anchor (a prefix) passes it straight or turning, its body
     // reaching onto the next segment earlier: it leaves that much later.
+    // Standing centred there, its rear is out only the rest of that pass
+    // later (a turn's half pass, not a start's t_0): no sooner either.
     const common::Duration drive_through =
         std::max({0.0, f_.model.bodyLag(timing::PassKind::Straight) - f_.model.bodyLag(timing::PassKind::Start),
                   f_.model.bodyLag(timing::PassKind::Turn) - f_.model.bodyLag(timing::PassKind::Start)});
     std::vector<planning::VisitDelay> anchorDelays;
     for (std::size_t i = 0; i < members.size(); ++i) {
-      if (where.at(members[i]).anchor.prefix.empty() || drive_through <= 0.0) continue;
-      anchorDelays.push_back({i, 0, drive_through + reservation::ReservationTable::kClearance});
+      const Anchor& a = where.at(members[i]).anchor;
+      if (a.prefix.empty()) continue;
+      common::Duration later = drive_through;
+      const std::vector<StationIndex> path = found.plan.path(i);
+      const auto next = std::find_if(path.begin(), path.end(), [&](StationIndex s) { return s != starts[i]; });
+      if (next != path.end()) {
+        const timing::PassKind pass =
+            timing::passKindAt(map, f_.model.kinematics(), {a.prefix.back().station, a.station, *next}, 1);
+        const Time leaves = std::max(epoch, requests[i].release_time) + f_.model.startExit();
+        later = std::max(later, a.centred_at + f_.model.exitFromCentre(pass) - leaves);
+      }
+      if (later > 0.0) anchorDelays.push_back({i, 0, later + reservation::ReservationTable::kClearance});
     }
     std::vector<timing::Itinerary> timed;
     try {
