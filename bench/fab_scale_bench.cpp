@@ -11,8 +11,17 @@
 //    1,000 planned whole by the FleetPlanner, all released at 0 (the worst
 //    case, as planning_bench); horizon_s 60: the table of the rolling fleet
 //    below at 500 s (plans cut at the window), the query released then.
+//    The ratio compares unlike work on purpose, as the issue states it: the
+//    planner searches (station, arrival arc, pass class, safe interval)
+//    states over time against the 1,000 robots' reservations, with its goal
+//    table already built (warm: its build, about one breadth-first sweep of
+//    the map per goal, is not timed); classic Dijkstra (Boost) searches arc
+//    states on the empty track, with no heuristic, and stops at the goal. Counters:
+//    expansions and generated (labels) per plan, and the mean arrival, which
+//    a change that keeps the plans keeps.
 //  * BM_FleetPlan/layout: a whole-fleet plan of 1,000 robots (FleetPlanner,
-//    load port to load port, priorities 1-3), from scratch.
+//    load port to load port, priorities 1-3), from scratch. Counters also:
+//    the planner's expansions over the fleet and the sum of arrivals.
 //  * BM_RollingFault/layout: the rolling fleet (1,000 robots, one released a
 //    second, 60 s window rolled every 30 s from 0 s to 500 s, the validator on
 //    the window after every roll); then a fault at 500 s to a robot underway,
@@ -289,8 +298,8 @@ void BM_OnePlan(benchmark::State& state) {
   }
   const double classic_s = secondsSince(c0) / static_cast<double>(classic_runs);
   for (const auto& q : qs) benchmark::DoNotOptimize(planner.lowerBound(q.first, q.second));
-  std::size_t index = 0, runs = 0, succeeded = 0, expansions = 0;
-  double planner_s = 0.0;
+  std::size_t index = 0, runs = 0, succeeded = 0, expansions = 0, generated = 0;
+  double planner_s = 0.0, arrivals = 0.0;
   for (auto _ : state) {
     const auto& q = qs[index++ % qs.size()];
     planning::Request request;
@@ -304,6 +313,8 @@ void BM_OnePlan(benchmark::State& state) {
     ++runs;
     succeeded += result ? 1 : 0;
     expansions += result.expansions;
+    generated += result.generated;
+    if (result) arrivals += result.itinerary.arrival;
     benchmark::DoNotOptimize(result.itinerary.arrival);
   }
   state.counters["classic_ms"] = classic_s * 1e3;
@@ -311,6 +322,9 @@ void BM_OnePlan(benchmark::State& state) {
   state.counters["ratio"] = runs == 0 ? 0.0 : (planner_s / static_cast<double>(runs)) / classic_s;
   state.counters["success"] = runs == 0 ? 0.0 : static_cast<double>(succeeded) / static_cast<double>(runs);
   state.counters["expansions"] = runs == 0 ? 0.0 : static_cast<double>(expansions) / static_cast<double>(runs);
+  state.counters["generated"] = runs == 0 ? 0.0 : static_cast<double>(generated) / static_cast<double>(runs);
+  // The mean arrival (s) of the plans: a plan that changes changes it.
+  state.counters["arrival_s"] = succeeded == 0 ? 0.0 : arrivals / static_cast<double>(succeeded);
   state.counters["stations"] = static_cast<double>(l->map.stationCount());
 }
 
@@ -331,7 +345,8 @@ void BM_FleetPlan(benchmark::State& state) {
     requests.push_back(r);
   }
   const auto kinematics = track::Kinematics{};
-  std::size_t planned = 0, violations = 0;
+  std::size_t planned = 0, violations = 0, expansions = 0;
+  double sum_of_arrivals = 0.0;
   bool validated = false;
   for (auto _ : state) {
     const auto t0 = Clock::now();
@@ -341,6 +356,8 @@ void BM_FleetPlan(benchmark::State& state) {
     const planning::FleetPlan plan = planner.plan(requests, options);
     state.SetIterationTime(secondsSince(t0));
     planned = plan.succeeded;
+    expansions = plan.expansions;
+    sum_of_arrivals = plan.sum_of_arrivals;
     if (!validated) {
       state.PauseTiming();
       violations = validation::validate(l->map, kinematics, plan.itineraries()).violations.size();
@@ -351,6 +368,9 @@ void BM_FleetPlan(benchmark::State& state) {
   state.counters["robots"] = static_cast<double>(kRobots);
   state.counters["planned"] = static_cast<double>(planned);
   state.counters["violations"] = static_cast<double>(violations);
+  // Same plans, same work: these two do not move with a speed-up that keeps the plans.
+  state.counters["expansions"] = static_cast<double>(expansions);
+  state.counters["sum_arrivals_s"] = sum_of_arrivals;
 }
 
 void BM_RollingFault(benchmark::State& state) {

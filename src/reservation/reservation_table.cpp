@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -19,6 +21,18 @@ using common::Time;
 
 namespace {
 
+/// std::nextafter(x, +infinity), inline: the segment query takes this step
+/// once per conflict passed, and the libm call was a visible share of it.
+Time nextUp(Time x) {
+  if (std::isnan(x) || x == kInfiniteTime) return x;
+  if (x == 0.0) return std::numeric_limits<Time>::denorm_min();
+  std::uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  bits = x > 0.0 ? bits + 1 : bits - 1;
+  std::memcpy(&x, &bits, sizeof x);
+  return x;
+}
+
 void recomputeLatestExit(std::vector<SegmentPassage>& lane, std::size_t from) {
   Time latest = from == 0 ? -kInfiniteTime : lane[from - 1].latest_exit;
   for (std::size_t i = from; i < lane.size(); ++i) {
@@ -34,12 +48,9 @@ ReservationTable::ReservationTable(const track::TrackMap& map, const track::Kine
   stations_.resize(map.stationCount());
   gap_keys_.resize(map.stationCount());
   lanes_.resize(2 * map.segmentCount());
-  lane_enters_.resize(2 * map.segmentCount());
-  segment_a_.reserve(map.segmentCount());
-  capacity_.reserve(map.segmentCount());
+  segments_.reserve(map.segmentCount());
   for (const track::Segment& segment : map.segments()) {
-    segment_a_.push_back(segment.a);
-    capacity_.push_back(kinematics.segmentCapacity(segment.length_m));
+    segments_.push_back(SegmentInfo{segment.a, kinematics.segmentCapacity(segment.length_m)});
   }
 }
 
@@ -91,26 +102,26 @@ void ReservationTable::eraseHold(StationIndex station, Time t_in, RobotId robot,
 
 void ReservationTable::insertPassage(SegmentIndex segment, std::uint8_t direction,
                                      const SegmentPassage& passage) {
-  auto& lane = lanes_[2 * segment + direction];
+  auto& lane = lanes_[2 * segment + direction].passages;
   const auto it = std::upper_bound(lane.begin(), lane.end(), passage.enter,
                                    [](Time t, const SegmentPassage& p) { return t < p.enter; });
   const auto index = static_cast<std::size_t>(it - lane.begin());
   lane.insert(it, passage);
-  auto& enters = lane_enters_[2 * segment + direction];
+  auto& enters = lanes_[2 * segment + direction].enters;
   enters.insert(enters.begin() + static_cast<std::ptrdiff_t>(index), passage.enter);
   recomputeLatestExit(lane, index);
   ++passage_count_;
 }
 
 void ReservationTable::erasePassage(const PassageKey& key, RobotId robot) {
-  auto& lane = lanes_[2 * key.segment + key.direction];
+  auto& lane = lanes_[2 * key.segment + key.direction].passages;
   auto it = std::lower_bound(lane.begin(), lane.end(), key.enter,
                              [](const SegmentPassage& p, Time t) { return p.enter < t; });
   for (; it != lane.end() && it->enter == key.enter; ++it) {
     if (it->robot == robot) {
       const auto index = static_cast<std::size_t>(it - lane.begin());
       lane.erase(it);
-      auto& enters = lane_enters_[2 * key.segment + key.direction];
+      auto& enters = lanes_[2 * key.segment + key.direction].enters;
       enters.erase(enters.begin() + static_cast<std::ptrdiff_t>(index));
       recomputeLatestExit(lane, index);
       --passage_count_;
@@ -203,7 +214,7 @@ void ReservationTable::addClosure(const timing::Closure& closure) {
     hold.kind = HoldKind::Closure;
     insertHold(closure.index, hold);
   } else {
-    if (closure.index >= segment_a_.size()) {
+    if (closure.index >= segments_.size()) {
       throw std::out_of_range("[ReservationTable::addClosure] segment index " +
                               std::to_string(closure.index) + " out of range");
     }
@@ -328,27 +339,28 @@ std::optional<StationHold> ReservationTable::permanentHold(StationIndex station)
 
 const std::vector<SegmentPassage>& ReservationTable::passages(SegmentIndex segment,
                                                               StationIndex from) const {
-  if (segment >= segment_a_.size()) {
+  if (segment >= segments_.size()) {
     throw std::out_of_range("[ReservationTable::passages] segment index out of range");
   }
   const track::Segment& s = map_->segment(segment);
   if (from != s.a && from != s.b) {
     throw std::invalid_argument("[ReservationTable::passages] station is not an end of the segment");
   }
-  return lanes_[2 * segment + directionOf(segment, from)];
+  return lanes_[2 * segment + directionOf(segment, from)].passages;
 }
 
 std::optional<Time> ReservationTable::earliestSegmentEntry(SegmentIndex segment, StationIndex from,
                                                            Time earliest, Time latest,
                                                            Duration duration) const {
   const std::uint8_t direction = directionOf(segment, from);
-  const auto& same = lanes_[2 * segment + direction];
-  const auto& opposite = lanes_[2 * segment + (direction ^ 1)];
-  // The binary searches run over the dense entry times (8 bytes an entry,
-  // not the 32 of a SegmentPassage): fewer cache lines on busy lanes.
-  const auto& same_enters = lane_enters_[2 * segment + direction];
-  const auto& opposite_enters = lane_enters_[2 * segment + (direction ^ 1)];
-  const auto capacity = static_cast<std::size_t>(capacity_[segment]);
+  const Lane& same_lane = lanes_[2 * segment + direction];
+  const Lane& opposite_lane = lanes_[2 * segment + (direction ^ 1)];
+  const auto& same = same_lane.passages;
+  const auto& opposite = opposite_lane.passages;
+  // The binary searches run over the dense entry times.
+  const auto& same_enters = same_lane.enters;
+  const auto& opposite_enters = opposite_lane.enters;
+  const auto capacity = static_cast<std::size_t>(segments_[segment].capacity);
   const std::vector<SegmentClosure>* closures = nullptr;
   if (!segment_closures_.empty()) {
     const auto found = segment_closures_.find(segment);
@@ -359,7 +371,7 @@ std::optional<Time> ReservationTable::earliestSegmentEntry(SegmentIndex segment,
   // the loop ends; conflicts are detected with the validator's tolerance and
   // cleared by kClearance, so the answer is conflict-free for it too.
   Time e = earliest;
-  const auto advance = [&e](Time to) { e = std::max(to, std::nextafter(e, kInfiniteTime)); };
+  const auto advance = [&e](Time to) { e = std::max(to, nextUp(e)); };
   while (e <= latest && e < kInfiniteTime) {
     const Time x = e + duration;
     // Closures: [from, until) must not meet [e, x].
@@ -431,7 +443,7 @@ std::optional<Time> ReservationTable::earliestSegmentEntry(SegmentIndex segment,
 
 bool ReservationTable::canEnterSegment(SegmentIndex segment, StationIndex from, Time enter,
                                        Time exit) const {
-  if (segment >= segment_a_.size()) {
+  if (segment >= segments_.size()) {
     throw std::out_of_range("[ReservationTable::canEnterSegment] segment index out of range");
   }
   const track::Segment& s = map_->segment(segment);

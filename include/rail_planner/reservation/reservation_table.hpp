@@ -211,7 +211,7 @@ class ReservationTable {
                        common::Time enter, common::Time exit) const;
 
   /// Same-direction capacity of a segment: min(max_robots_per_segment, floor(L/L_n)).
-  int segmentCapacity(common::SegmentIndex segment) const { return capacity_[segment]; }
+  int segmentCapacity(common::SegmentIndex segment) const { return segments_[segment].capacity; }
 
   /// The closures added and not removed, in the order added.
   const std::vector<timing::Closure>& closures() const { return closures_; }
@@ -248,8 +248,23 @@ class ReservationTable {
     common::Time latest_out;
   };
 
+  /// One direction of a segment: the passages sorted by entry and, parallel
+  /// to them, their entry times (8 bytes an entry, not the 32 of a
+  /// SegmentPassage: the binary searches touch fewer cache lines). Both in
+  /// one struct and the two directions of a segment side by side, so a
+  /// segment query reads its four vector headers from two cache lines.
+  struct Lane {
+    std::vector<SegmentPassage> passages;
+    std::vector<common::Time> enters;
+  };
+  /// What a segment query needs of the segment, in 8 bytes.
+  struct SegmentInfo {
+    common::StationIndex a;
+    int capacity;
+  };
+
   std::uint8_t directionOf(common::SegmentIndex segment, common::StationIndex from) const {
-    return from == segment_a_[segment] ? 0 : 1;
+    return from == segments_[segment].a ? 0 : 1;
   }
   void insertHold(common::StationIndex station, const StationHold& hold);
   /// Erases hold `index` of a station (and its gap key), keeping latest_out.
@@ -267,10 +282,8 @@ class ReservationTable {
   timing::WindowModel model_;
   std::vector<std::vector<StationHold>> stations_;
   std::vector<std::vector<GapKey>> gap_keys_;       // per station, parallel to stations_
-  std::vector<std::vector<SegmentPassage>> lanes_;  // 2 per segment: [2s] a→b, [2s+1] b→a
-  std::vector<std::vector<common::Time>> lane_enters_;  // per lane, the entries, parallel to lanes_
-  std::vector<common::StationIndex> segment_a_;
-  std::vector<int> capacity_;
+  std::vector<Lane> lanes_;  // 2 per segment: [2s] a→b, [2s+1] b→a
+  std::vector<SegmentInfo> segments_;
   std::vector<timing::Closure> closures_;
   std::unordered_map<common::SegmentIndex, std::vector<SegmentClosure>> segment_closures_;
   std::unordered_map<common::RobotId, RobotRecord> robots_;

@@ -23,7 +23,7 @@ class LabelIndex {
   void clear() {
     count_ = 0;
     if (++generation_ == 0) {
-      std::fill(stamps_.begin(), stamps_.end(), 0u);
+      for (Slot& slot : slots_) slot.stamp = 0;
       generation_ = 1;
     }
   }
@@ -31,20 +31,29 @@ class LabelIndex {
   /// The slot holding `key`'s label index; kAbsent in it when the key is new
   /// (the caller stores the new index there). Valid until the next call.
   std::uint32_t& findOrAdd(std::uint64_t key) {
-    if (2 * (count_ + 1) > keys_.size()) grow();
-    std::size_t slot = hash(key) & mask_;
-    while (stamps_[slot] == generation_) {
-      if (keys_[slot] == key) return values_[slot];
-      slot = (slot + 1) & mask_;
+    if (2 * (count_ + 1) > slots_.size()) grow();
+    std::size_t index = hash(key) & mask_;
+    while (slots_[index].stamp == generation_) {
+      if (slots_[index].key == key) return slots_[index].value;
+      index = (index + 1) & mask_;
     }
-    stamps_[slot] = generation_;
-    keys_[slot] = key;
-    values_[slot] = kAbsent;
+    Slot& slot = slots_[index];
+    slot.stamp = generation_;
+    slot.key = key;
+    slot.value = kAbsent;
     ++count_;
-    return values_[slot];
+    return slot.value;
   }
 
  private:
+  /// Key, value and stamp side by side: a probe reads one cache line, not
+  /// three (the lookups are random, so each line is a miss on large searches).
+  struct Slot {
+    std::uint64_t key = 0;
+    std::uint32_t value = kAbsent;
+    std::uint32_t stamp = 0;
+  };
+
   static std::uint64_t hash(std::uint64_t x) {
     x ^= x >> 33;
     x *= 0xff51afd7ed558ccdull;
@@ -53,30 +62,22 @@ class LabelIndex {
   }
 
   void resize(std::size_t size) {
-    keys_.assign(size, 0);
-    values_.assign(size, kAbsent);
-    stamps_.assign(size, 0);
+    slots_.assign(size, Slot{});
     mask_ = size - 1;
     generation_ = 1;
     count_ = 0;
   }
 
   void grow() {
-    std::vector<std::uint64_t> keys;
-    std::vector<std::uint32_t> values;
-    for (std::size_t i = 0; i < keys_.size(); ++i) {
-      if (stamps_[i] == generation_) {
-        keys.push_back(keys_[i]);
-        values.push_back(values_[i]);
-      }
+    std::vector<Slot> live;
+    for (const Slot& slot : slots_) {
+      if (slot.stamp == generation_) live.push_back(slot);
     }
-    resize(keys_.size() * 2);
-    for (std::size_t i = 0; i < keys.size(); ++i) findOrAdd(keys[i]) = values[i];
+    resize(slots_.size() * 2);
+    for (const Slot& slot : live) findOrAdd(slot.key) = slot.value;
   }
 
-  std::vector<std::uint64_t> keys_;
-  std::vector<std::uint32_t> values_;
-  std::vector<std::uint32_t> stamps_;
+  std::vector<Slot> slots_;
   std::uint32_t generation_ = 1;
   std::size_t mask_ = 0;
   std::size_t count_ = 0;
