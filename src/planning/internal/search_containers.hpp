@@ -28,6 +28,16 @@ class LabelIndex {
     }
   }
 
+  /// The label index stored for `key`, or kAbsent (adds nothing).
+  std::uint32_t find(std::uint64_t key) const {
+    std::size_t index = hash(key) & mask_;
+    while (slots_[index].stamp == generation_) {
+      if (slots_[index].key == key) return slots_[index].value;
+      index = (index + 1) & mask_;
+    }
+    return kAbsent;
+  }
+
   /// The slot holding `key`'s label index; kAbsent in it when the key is new
   /// (the caller stores the new index there). Valid until the next call.
   std::uint32_t& findOrAdd(std::uint64_t key) {
