@@ -69,13 +69,10 @@ void GoalBoundCache::build(StationIndex goal, Table& table) {
   std::vector<double>& bound = table.times;
   bound.assign(g.stationCount(), kInfiniteTime);
   bound[goal] = 0.0;
-  const auto later = [](const HeapEntry& a, const HeapEntry& b) { return a.key > b.key; };
   heap_.clear();
-  heap_.push_back(HeapEntry{0.0, goal});
+  heap_.push(HeapEntry{0.0, goal});
   while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), later);
-    const HeapEntry top = heap_.back();
-    heap_.pop_back();
+    const HeapEntry top = heap_.pop();
     if (top.key > bound[top.station]) continue;
     for (std::uint32_t a = g.arc_begin[top.station]; a < g.arc_begin[top.station + 1]; ++a) {
       const StationIndex t = g.arc_target[a];
@@ -83,8 +80,7 @@ void GoalBoundCache::build(StationIndex goal, Table& table) {
       const double candidate = top.key + arc_bound_[a];
       if (candidate < bound[t]) {
         bound[t] = candidate;
-        heap_.push_back(HeapEntry{candidate, t});
-        std::push_heap(heap_.begin(), heap_.end(), later);
+        heap_.push(HeapEntry{candidate, t});
       }
     }
   }

@@ -6,6 +6,7 @@
 
 #include "rail_planner/common/types.hpp"
 #include "planning/internal/goal_lru.hpp"
+#include "planning/internal/search_containers.hpp"
 #include "planning/internal/search_graph.hpp"
 
 namespace rail_planner::planning::internal {
@@ -74,7 +75,12 @@ class GoalBoundCache {
     double key;
     common::StationIndex station;
   };
-  std::vector<HeapEntry> heap_;
+  struct Nearer {
+    bool operator()(const HeapEntry& a, const HeapEntry& b) const { return a.key < b.key; }
+  };
+  // 4-ary (shallower than std::push_heap's binary heap). The order in which
+  // equal keys pop does not change the distances, so neither do the tables.
+  QuaternaryHeap<HeapEntry, Nearer> heap_;
 };
 
 }  // namespace rail_planner::planning::internal
