@@ -461,7 +461,53 @@ void Cascade::brake(RobotRecord& r, const std::string& why, EventContext& cx) {
   anchor.release = r.request.release_time;
   std::vector<StationIndex> route;
   bool may_replan = true;
-  if (in_zone) {
+  const auto waiting_on = t < visits.front().t_in && !r.pieces.empty()
+                              ? f_.map->findSegment(r.pieces.back().visits.back().station, visits.front().station)
+                              : std::nullopt;
+  if (waiting_on) {
+    // Still on the segment into its first station (stopped there before, it
+    // drives in at visits[0].t_in, see resumeFrom()): not in that zone yet,
+    // so it stays on the segment until the station is free (for good: a
+    // robot standing there now is not trusted to be gone by the next roll).
+    const StationIndex next = visits.front().station;
+    const auto free_at = f_.firstFreeArrival(next, visits.front().t_in, next == r.request.goal,
+                                             /*held_for_good=*/true);
+    std::vector<timing::Closure> mine;
+    for (const auto& c : f_.table.closures()) {
+      if (c.cause == id) mine.push_back(c);
+    }
+    Time closed_from = t;
+    for (const auto& c : mine) {
+      if (c.resource == timing::Closure::Resource::Segment && c.index == *waiting_on) {
+        closed_from = std::min(closed_from, c.from);
+      } else if (c.resource == timing::Closure::Resource::Station) {
+        r.stop_behind = c.index;  // its rear still in the zone behind (resumeFrom())
+      }
+    }
+    if (!free_at) {
+      const timing::Itinerary piece = r.pieces.back();
+      r.pieces.pop_back();
+      stuckOnSegment(r, piece, *waiting_on, next, t, closed_from,
+                     std::min(r.stop_remaining, visits.front().t_in - t), why, cx);
+      return;
+    }
+    // It drives in later: what its body closes stays closed that much longer.
+    const Time arrive = std::max(*free_at, visits.front().t_in);
+    f_.table.removeClosures(id);
+    r.stop_behind = common::kNoStation;
+    for (timing::Closure c : mine) {
+      if (c.resource == timing::Closure::Resource::Segment && c.index == *waiting_on) {
+        c.until = arrive + f_.model.bodyLag(timing::PassKind::Straight);
+      } else if (c.until != kInfiniteTime) {
+        c.until += arrive - visits.front().t_in;
+      }
+      closeTrackAndQueue(c, f_.text.stoppedOnSegment(id, r.pieces.back().visits.back().station, next), cx);
+    }
+    anchor.station = next;
+    anchor.t_in = arrive;
+    anchor.earliest_departure = arrive;
+    route = full;
+  } else if (in_zone) {
     anchor.prefix.assign(visits.begin(), visits.begin() + static_cast<std::ptrdiff_t>(k));
     anchor.station = visits[k].station;
     anchor.t_in = visits[k].t_in;
