@@ -164,13 +164,15 @@ CoordinationReport Coordinator::coordinate(const std::vector<Request>& requests)
     r.priority = q.priority;
     records.emplace(q.robot, std::move(r));
   }
+  // The plan starts at the earliest release (with a horizon: the first
+  // window). Every robot stands at its start from then: one released later
+  // is there all along, and nobody may drive through it.
+  Time first = kInfiniteTime;
+  for (const Request& q : requests) first = std::min(first, q.release_time);
+  for (auto& [id, r] : records) r.standing_since = first;
   s.robots = std::move(records);
   s.table = reservation::ReservationTable(*s.map, s.kinematics);
   s.now = -kInfiniteTime;
-
-  // With a horizon the first window starts at the earliest release.
-  Time first = kInfiniteTime;
-  for (const Request& q : requests) first = std::min(first, q.release_time);
   s.horizon.restartAt(first);
 
   CoordinationReport report;
@@ -217,6 +219,7 @@ void Coordinator::adopt(const std::vector<AdoptedRobot>& robots, Time now) {
     r.status = a.status;
     r.strategy = a.status == RobotStatus::Planned ? Strategy::Initial : Strategy::Hold;
     r.itinerary = it;
+    r.standing_since = it.visits.front().t_in;
     if (a.status == RobotStatus::Planned) r.intended_route = it.route();
     routes.push_back(it.route());
     plans.push_back(it);
@@ -469,6 +472,7 @@ void appear(internal::FleetState& s, const Request& request, Time release,
   RobotRecord r;
   r.request = request;
   r.request.release_time = release;
+  r.standing_since = release;
   r.priority = request.priority;
   r.intended_route = route;
   auto& inserted = s.robots.emplace(request.robot, std::move(r)).first->second;

@@ -48,8 +48,9 @@ void fillItineraryMetrics(const track::TrackMap& map, const timing::WindowModel&
   for (std::size_t i = 0; i < visits.size(); ++i) {
     if (kinds[i] == PassKind::Turn) ++itinerary.turns;
     if (i + 1 < visits.size()) {
-      itinerary.waiting += std::max(
-          0.0, visits[i].t_out - visits[i].t_in - model.passDuration(kinds[i]));
+      // Standing at the start before the release is no waiting: it may not go.
+      const Time since = i == 0 ? std::max(visits[i].t_in, release) : visits[i].t_in;
+      itinerary.waiting += std::max(0.0, visits[i].t_out - since - model.passDuration(kinds[i]));
       const auto segment = map.findSegment(visits[i].station, visits[i + 1].station);
       if (!segment) {
         throw std::invalid_argument("[fillItineraryMetrics] visits " + std::to_string(i) +

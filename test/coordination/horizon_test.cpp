@@ -13,6 +13,7 @@
 
 #include "coordination/fixtures.hpp"
 #include "rail_planner/coordination/coordinator.hpp"
+#include "rail_planner/timing/window_model.hpp"
 #include "rail_planner/validation/validator.hpp"
 
 namespace rail_planner::coordination {
@@ -137,6 +138,55 @@ TEST(CoordinatorHorizonTest, RollingTheWindowKeepsTheFleetConflictFreeAndGetsItT
   // removed robot, a new task) can free them. Windowed planning is not
   // deadlock-free, and neither is the prioritized rule with whole plans.
   EXPECT_GE(arrived * 100, robots * 95) << arrived << " of " << robots << " robots arrived";
+}
+
+// The gap the random events below meet on other seeds (seeds 24, 28-32, 35, 36 and 38 of
+// 23-40 at f71a809), distilled: robot 2 is released at 10 s, but it is at its
+// start, station 2, all along. Robot 1 (released at 0 s, higher priority)
+// used to be planned through station 2 at 3.5-6.5 s, through robot 2; a
+// fault of robot 1 there at 5 s then left both at station 2. Robot 2 holds
+// its start from the plan's start until it leaves, so robot 1 waits for it.
+TEST(CoordinatorHorizonTest, ARobotReleasedLaterStandsAtItsStartFromThePlansStart) {
+  track::TrackMap map;  // 1 - 2 - 3 with a spur 2 - 4
+  map.addStation({1, track::StationKind::Junction, {0.0, 0.0}, ""});
+  map.addStation({2, track::StationKind::Junction, {5.0, 0.0}, ""});
+  map.addStation({3, track::StationKind::Junction, {10.0, 0.0}, ""});
+  map.addStation({4, track::StationKind::Junction, {5.0, 5.0}, ""});
+  map.addSegment(0, 1);
+  map.addSegment(1, 2);
+  map.addSegment(1, 3);
+  for (const double horizon_s : {20.0, kInfiniteTime}) {
+    const std::string where = "horizon " + std::to_string(horizon_s) + " s";
+    CoordinatorOptions options;
+    options.horizon_s = horizon_s;
+    Coordinator c(map, demoKinematics(), options);
+    const auto report = c.coordinate({test::request(1, 1, 0, 2, "passes", 0.0),
+                                      test::request(2, 2, 1, 3, "released later", 10.0)});
+    EXPECT_TRUE(report.conflicts_after.empty()) << where;
+    const auto& later = c.itinerary(2);
+    const auto& passes = c.itinerary(1);
+    // It stands at its start from the plan's start (the earliest release) ...
+    ASSERT_EQ(later.visits.front().station, 1u) << where;
+    EXPECT_EQ(later.visits.front().t_in, 0.0) << where;
+    // ... it still leaves only after its release, and that is no waiting.
+    EXPECT_GE(later.visits.front().t_out, 10.0 + timing::WindowModel(c.kinematics()).startExit()) << where;
+    EXPECT_EQ(later.waiting, 0.0) << where;
+    EXPECT_EQ(later.travel_time, later.arrival - 10.0) << where;
+    // Nobody drives through it meanwhile.
+    for (const auto& v : passes.visits) {
+      if (v.station == 1u) EXPECT_GE(v.t_in, later.visits.front().t_out) << where;
+    }
+    if (horizon_s == kInfiniteTime) {
+      EXPECT_TRUE(validation::validate(map, c.kinematics(), c.itineraries(), c.closures()).ok()) << where;
+      continue;
+    }
+    expectValidInWindow(c, where);
+    // The fault that left two robots at station 2: robot 1 breaks down where it is at 5 s.
+    const auto fault = c.robotFault(1, 5.0);
+    EXPECT_TRUE(fault.conflicts_after.empty()) << where << "\n" << test::explain(fault, map);
+    EXPECT_EQ(c.status(2), RobotStatus::Planned) << where;
+    expectValidInWindow(c, where + " after the fault");
+  }
 }
 
 // (Seed 27: the sequences meet a known gap of the coordinator on some seeds,

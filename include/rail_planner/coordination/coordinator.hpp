@@ -44,10 +44,13 @@ namespace rail_planner::coordination {
  * planning::TimeWindowPlanner from where it is, both against a reservation
  * table holding the robots before it; it takes the earlier arrival (ties: the
  * shorter distance, then delay waiting, which keeps the route). The higher
- * robot never changes. Every robot stands at its start from its release, so
- * the table also holds the start windows [release, release + t_0] of the
- * robots not yet planned: a higher robot cannot drive through a robot that is
- * standing there (such a higher robot resolves that conflict itself).
+ * robot never changes. Every robot stands at its start from the plan's start
+ * (the earliest release of the fleet; a robot released later is there all
+ * along and leaves no sooner than t_0 after its release; that standing is
+ * no waiting), so its itinerary's first visit begins then and the table also
+ * holds the start windows [plan start, release + t_0] of the robots not yet
+ * planned: a higher robot cannot drive through a robot that is standing
+ * there (such a higher robot resolves that conflict itself).
  *
  * Termination: the robots are processed in a fixed order and each plan is
  * conflict-free against all robots before it, which never change again; so

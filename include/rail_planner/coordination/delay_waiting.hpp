@@ -85,7 +85,8 @@ FixedRouteSchedule scheduleFixedRoute(const track::TrackMap& map, const timing::
 /**
  * Fills an itinerary's metrics from its visits: departure (first t_out),
  * arrival (t_in of the goal + t_e), travel_time (arrival − release), waiting
- * (Σ of the windows beyond their passes, the goal's excluded), distance,
+ * (Σ of the windows beyond their passes, the goal's excluded, the first
+ * counted from the release: standing at the start before it is no waiting), distance,
  * weighted distance (eq. 8 per edge with `occupancy`, else = distance), turns.
  * @param map the track
  * @param model the window terms

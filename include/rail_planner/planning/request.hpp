@@ -24,8 +24,8 @@ struct Request {
   common::Time release_time = 0.0;
   /// Since when it stands at the start (the first visit's t_in), for one
   /// TimeWindowPlanner search; defaults to release_time and must not be later.
-  /// FleetPlanner and the Coordinator set it themselves (every robot stands at
-  /// its start from the plan's epoch, resp. its release) and ignore it here.
+  /// FleetPlanner and the Coordinator set it themselves (every robot stands at its start from
+  /// the plan's start, the earliest release; FleetPlanner: or 0 if later) and ignore it here.
   std::optional<common::Time> standing_since;
   /// Latest acceptable arrival; later arrivals give PlanStatus::WindowInfeasible.
   common::Time deadline = common::kInfiniteTime;

@@ -25,7 +25,7 @@ void Cascade::coordinateFleet(CoordinationReport& report) {
       r.strategy = Strategy::Hold;
       r.itinerary.robot = id;
       r.itinerary.priority = r.request.priority;
-      r.itinerary.visits = {{r.request.start, r.request.release_time, kInfiniteTime}};
+      r.itinerary.visits = {{r.request.start, r.standing_since, kInfiniteTime}};
       continue;
     }
     r.intended_route = classic.stations;
@@ -43,7 +43,8 @@ void Cascade::coordinateFleet(CoordinationReport& report) {
   }
   report.conflicts_before = f_.detector.detect(report.before);
 
-  // Every robot stands at its start from its release: those windows are fixed.
+  // Every robot stands at its start from the plan's start until it leaves
+  // after its release: those windows are fixed.
   EventContext cx = EventContext::initial();
   for (auto& [id, r] : f_.robots) {
     if (r.status == RobotStatus::NoRoute) {

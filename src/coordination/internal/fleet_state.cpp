@@ -118,8 +118,11 @@ timing::Itinerary FleetState::unobstructed(const RobotRecord& r, const Anchor& a
 Anchor FleetState::startAnchor(const RobotRecord& r) const {
   Anchor anchor;
   anchor.station = r.request.start;
-  anchor.t_in = r.request.release_time;
+  anchor.t_in = std::min(r.standing_since, r.request.release_time);
   anchor.earliest_departure = r.request.release_time;
+  // Standing there since before its release changes nothing: it starts to
+  // move at the release, its rear out of the zone t_0 later.
+  if (anchor.t_in < r.request.release_time) anchor.earliest_departure += model.startExit();
   anchor.release = r.request.release_time;
   return anchor;
 }
@@ -141,6 +144,11 @@ Position FleetState::position(const RobotRecord& r, Time t) const {
   p.anchor.station = visits[k].station;
   p.anchor.t_in = visits[k].t_in;
   p.anchor.earliest_departure = std::max(t, r.request.release_time);
+  // Standing at its start since before its release: it leaves no sooner
+  // than t_0 after it (as from a start at the release).
+  if (k == 0 && visits[0].t_in < r.request.release_time) {
+    p.anchor.earliest_departure = std::max(t, r.request.release_time + model.startExit());
+  }
   if (r.late_station == visits[k].station) {
     p.anchor.earliest_departure = std::max(p.anchor.earliest_departure, r.late_until);
     p.anchor.departure_pass = r.late_pass;
@@ -155,7 +163,9 @@ Position FleetState::position(const RobotRecord& r, Time t) const {
   } else {
     const Duration least = k == 0 ? model.startExit()
                                   : std::min(model.straightPass(), model.turnPass());
-    p.commit_until = std::max({t, visits[k].t_in + least, r.request.release_time,
+    // At its start it moves from its release on, whenever it came there.
+    const Time since = k == 0 ? std::max(visits[k].t_in, r.request.release_time) : visits[k].t_in;
+    p.commit_until = std::max({t, since + least, r.request.release_time,
                                r.late_station == visits[k].station ? r.late_until : -kInfiniteTime});
     p.commit_until = std::min(p.commit_until, visits[k].t_out);
     p.commit_until = std::max(p.commit_until, visits[k].t_in);
@@ -207,7 +217,8 @@ timing::Itinerary FleetState::startWindow(const RobotRecord& r) const {
   timing::Itinerary w;
   w.robot = r.request.robot;
   w.priority = r.request.priority;
-  w.visits = {{r.request.start, r.request.release_time, r.request.release_time + model.startExit()}};
+  w.visits = {{r.request.start, std::min(r.standing_since, r.request.release_time),
+               r.request.release_time + model.startExit()}};
   return w;
 }
 

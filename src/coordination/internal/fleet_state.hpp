@@ -40,6 +40,11 @@ namespace rail_planner::coordination::internal {
 /// One robot as the coordinator knows it.
 struct RobotRecord {
   Request request;
+  /// Since when it stands at its start (its first visit's t_in): it is
+  /// there, holding the zone, before its release too. coordinate(): the
+  /// plan's start (the earliest release), like FleetPlanner's epoch;
+  /// addRequest(): when it appears; adopt(): its plan's first visit.
+  common::Time standing_since = 0.0;
   int priority = 1;  ///< effective: 0 while faulted
   RobotStatus status = RobotStatus::Planned;
   Strategy strategy = Strategy::Initial;
@@ -158,7 +163,7 @@ struct FleetState {
   /// The Table 1 timing of a route from a standing start, no regard to others.
   timing::Itinerary unobstructed(const RobotRecord& r, const Anchor& anchor,
                                  const std::vector<common::StationIndex>& route) const;
-  /// Standing at its start from its release.
+  /// Standing at its start since standing_since, free to leave from its release.
   Anchor startAnchor(const RobotRecord& r) const;
   Position position(const RobotRecord& r, common::Time t) const;
   /// What of a robot's itinerary can no longer change at `t`.
@@ -167,7 +172,7 @@ struct FleetState {
   std::vector<common::StationIndex> routeFrom(const RobotRecord& r, const Position& p) const;
   /// An open-ended hold at the anchor: it stays where it is.
   timing::Itinerary holdAt(const RobotRecord& r, const Anchor& anchor) const;
-  /// Standing at its start for a start pass from its release.
+  /// Standing at its start from standing_since until a start pass after its release.
   timing::Itinerary startWindow(const RobotRecord& r) const;
 
   // ------------------------------------------------------------- stops ----
