@@ -140,9 +140,9 @@ TEST(CoordinatorHorizonTest, RollingTheWindowKeepsTheFleetConflictFreeAndGetsItT
   EXPECT_GE(arrived * 100, robots * 95) << arrived << " of " << robots << " robots arrived";
 }
 
-// The gap the random events below meet on other seeds (seeds 24, 28-32, 35, 36 and 38 of
-// 23-40 at f71a809), distilled: robot 2 is released at 10 s, but it is at its
-// start, station 2, all along. Robot 1 (released at 0 s, higher priority)
+// The gap the random events below met (seeds 24, 28-32, 35, 36 and 38 of
+// 23-40 at f71a809), distilled: robot 2 is released at 10 s, but it is at
+// its start, station 2, all along. Robot 1 (released at 0 s, higher priority)
 // used to be planned through station 2 at 3.5-6.5 s, through robot 2; a
 // fault of robot 1 there at 5 s then left both at station 2. Robot 2 holds
 // its start from the plan's start until it leaves, so robot 1 waits for it.
@@ -189,14 +189,12 @@ TEST(CoordinatorHorizonTest, ARobotReleasedLaterStandsAtItsStartFromThePlansStar
   }
 }
 
-// (Seed 27: the sequences meet a known gap of the coordinator on some seeds,
-// two robots held or stranded at one station when one of them appears at its
-// start only at its release. Of seeds 23-40, 5 fail so at e1b2a65 (26, 28,
-// 30, 31, 32) and 8 with plans that leave zones as late as a robot can (the
-// late-pass and standing-exit fixes: 24, 28-32, 38, 39). 27, 34-37 and 40
-// pass at both.)
-TEST(CoordinatorHorizonTest, RandomEventsBetweenRollsKeepTheWindowConflictFree) {
-  std::mt19937 rng(27);
+/// 60 random fleets, each with 24 random events (late, fault, clear, new
+/// request, the dispatcher's roll) from `seed`: after every event no conflict
+/// is left, the validator passes the window, robots not reported are
+/// untouched and nothing driven is rewritten.
+void playRandomEvents(unsigned seed) {
+  std::mt19937 rng(seed);
   CoordinatorOptions options;
   options.horizon_s = 20.0;
   std::map<std::string, int> played;
@@ -267,8 +265,8 @@ TEST(CoordinatorHorizonTest, RandomEventsBetweenRollsKeepTheWindowConflictFree) 
       }
       if (!result) continue;
       ++played[what.substr(0, what.find(' '))];
-      std::string where = "trial " + std::to_string(trial) + " step " + std::to_string(step) + " (" + what +
-                          " at " + std::to_string(c.now()) + " s)";
+      std::string where = "seed " + std::to_string(seed) + " trial " + std::to_string(trial) + " step " +
+                          std::to_string(step) + " (" + what + " at " + std::to_string(c.now()) + " s)";
       for (const auto& change : result->changes) {
         where += "\n  " + std::to_string(change.robot) + " " + toString(change.what) + " " +
                  toString(change.strategy) + ": " + change.why;
@@ -281,9 +279,23 @@ TEST(CoordinatorHorizonTest, RandomEventsBetweenRollsKeepTheWindowConflictFree) 
     }
   }
   for (const char* kind : {"late", "fault", "clear", "request", "roll"}) {
-    EXPECT_GT(played[kind], 5) << kind;
+    EXPECT_GT(played[kind], 5) << "seed " << seed << ": " << kind;
   }
 }
+
+class CoordinatorHorizonSeedTest : public ::testing::TestWithParam<unsigned> {};
+
+TEST_P(CoordinatorHorizonSeedTest, RandomEventsBetweenRollsKeepTheWindowConflictFree) {
+  playRandomEvents(GetParam());
+}
+
+// Seeds 23-40. At f71a809, 9 of them failed, each on the gap of the test
+// above; with only that closed, seed 23 met a robot waiting on a segment to
+// drive into its first station that braked as if it were in that zone
+// (Cascade::brake()). Of seeds 1-100, 41 failed at f71a809 and 1 does now
+// (58: a joint plan of the config-space fallback into a station where
+// another robot parks for good, at the window's end).
+INSTANTIATE_TEST_SUITE_P(Seeds23To40, CoordinatorHorizonSeedTest, ::testing::Range(23u, 41u));
 
 }  // namespace
 }  // namespace rail_planner::coordination
