@@ -189,6 +189,57 @@ TEST(CoordinatorHorizonTest, ARobotReleasedLaterStandsAtItsStartFromThePlansStar
   }
 }
 
+// The gap seed 23 of the random events below met once the test above held
+// (Cascade::brake()): robot 1 breaks down on the segment into station 2 and,
+// cleared, waits there while robot 2 passes station 2; robot 2 is then late
+// there. Robot 1, still on the segment, must stay there until station 2 is
+// free. It used to brake as if it were in station 2's zone, held there on
+// top of robot 2, which then braked in turn: robot 2's plan kept leaving at
+// the old time, its delay lost (in the random events, two robots held at
+// one station).
+TEST(CoordinatorHorizonTest, ARobotWaitingOnASegmentToDriveInBrakesOnTheSegment) {
+  track::TrackMap map;  // 1 - 2 - 3 across 4 - 2 - 5
+  map.addStation({1, track::StationKind::Junction, {0.0, 0.0}, ""});
+  map.addStation({2, track::StationKind::Junction, {5.0, 0.0}, ""});
+  map.addStation({3, track::StationKind::Junction, {10.0, 0.0}, ""});
+  map.addStation({4, track::StationKind::Junction, {5.0, 5.0}, ""});
+  map.addStation({5, track::StationKind::Junction, {5.0, -5.0}, ""});
+  const auto into_2 = map.addSegment(0, 1);
+  map.addSegment(1, 2);
+  map.addSegment(1, 3);
+  map.addSegment(1, 4);
+  for (const double horizon_s : {30.0, kInfiniteTime}) {
+    const std::string where = "horizon " + std::to_string(horizon_s) + " s";
+    CoordinatorOptions options;
+    options.horizon_s = horizon_s;
+    options.follow_pass_order_on_late = false;  // the rule: whoever meets the late robot re-coordinates
+    Coordinator c(map, demoKinematics(), options);
+    c.coordinate({test::request(1, 1, 0, 2, "stops on the segment", 0.0),
+                  test::request(2, 2, 3, 4, "crosses station 2", 10.0)});
+    const auto check = [&](const EventResult& result, const std::string& what) {
+      EXPECT_TRUE(result.conflicts_after.empty()) << where << " " << what << "\n" << test::explain(result, map);
+      if (horizon_s == kInfiniteTime) {
+        const auto report = validation::validate(map, c.kinematics(), c.itineraries(), c.closures());
+        EXPECT_TRUE(report.ok()) << where << " " << what << ": " << report.summary();
+      } else {
+        expectValidInWindow(c, where + " " + what);
+      }
+    };
+    check(c.robotFault(1, 2.5, StopPlace::onSegment(into_2, 1, 2.5)), "fault");
+    check(c.faultCleared(1, 11.5), "clear");
+    // It waits on the segment: its plan from station 2 begins after robot 2's pass.
+    ASSERT_EQ(c.itinerary(1).visits.front().station, 1u) << where;
+    ASSERT_GT(c.itinerary(1).visits.front().t_in, 14.0) << where;
+    check(c.robotLate(2, 1, 10.0, 14.0), "late");
+    // Robot 2 leaves station 2 10 s later, as it said; robot 1 drives in after.
+    ASSERT_EQ(c.itinerary(2).visits[1].station, 1u) << where;
+    EXPECT_GE(c.itinerary(2).visits[1].t_out, 16.5 + 10.0) << where;
+    ASSERT_EQ(c.itinerary(1).visits.front().station, 1u) << where;
+    EXPECT_GE(c.itinerary(1).visits.front().t_in, c.itinerary(2).visits[1].t_out) << where;
+    EXPECT_EQ(c.status(1), RobotStatus::Planned) << where;
+  }
+}
+
 /// 60 random fleets, each with 24 random events (late, fault, clear, new
 /// request, the dispatcher's roll) from `seed`: after every event no conflict
 /// is left, the validator passes the window, robots not reported are
