@@ -13,6 +13,7 @@
 
 #include "coordination/fixtures.hpp"
 #include "rail_planner/coordination/coordinator.hpp"
+#include "rail_planner/timing/window_model.hpp"
 #include "rail_planner/validation/validator.hpp"
 
 namespace rail_planner::coordination {
@@ -139,14 +140,112 @@ TEST(CoordinatorHorizonTest, RollingTheWindowKeepsTheFleetConflictFreeAndGetsItT
   EXPECT_GE(arrived * 100, robots * 95) << arrived << " of " << robots << " robots arrived";
 }
 
-// (Seed 27: the sequences meet a known gap of the coordinator on some seeds,
-// two robots held or stranded at one station when one of them appears at its
-// start only at its release. Of seeds 23-40, 5 fail so at e1b2a65 (26, 28,
-// 30, 31, 32) and 8 with plans that leave zones as late as a robot can (the
-// late-pass and standing-exit fixes: 24, 28-32, 38, 39). 27, 34-37 and 40
-// pass at both.)
-TEST(CoordinatorHorizonTest, RandomEventsBetweenRollsKeepTheWindowConflictFree) {
-  std::mt19937 rng(27);
+// The gap the random events below met (seeds 24, 28-32, 35, 36 and 38 of
+// 23-40 at f71a809), distilled: robot 2 is released at 10 s, but it is at
+// its start, station 2, all along. Robot 1 (released at 0 s, higher priority)
+// used to be planned through station 2 at 3.5-6.5 s, through robot 2; a
+// fault of robot 1 there at 5 s then left both at station 2. Robot 2 holds
+// its start from the plan's start until it leaves, so robot 1 waits for it.
+TEST(CoordinatorHorizonTest, ARobotReleasedLaterStandsAtItsStartFromThePlansStart) {
+  track::TrackMap map;  // 1 - 2 - 3 with a spur 2 - 4
+  map.addStation({1, track::StationKind::Junction, {0.0, 0.0}, ""});
+  map.addStation({2, track::StationKind::Junction, {5.0, 0.0}, ""});
+  map.addStation({3, track::StationKind::Junction, {10.0, 0.0}, ""});
+  map.addStation({4, track::StationKind::Junction, {5.0, 5.0}, ""});
+  map.addSegment(0, 1);
+  map.addSegment(1, 2);
+  map.addSegment(1, 3);
+  for (const double horizon_s : {20.0, kInfiniteTime}) {
+    const std::string where = "horizon " + std::to_string(horizon_s) + " s";
+    CoordinatorOptions options;
+    options.horizon_s = horizon_s;
+    Coordinator c(map, demoKinematics(), options);
+    const auto report = c.coordinate({test::request(1, 1, 0, 2, "passes", 0.0),
+                                      test::request(2, 2, 1, 3, "released later", 10.0)});
+    EXPECT_TRUE(report.conflicts_after.empty()) << where;
+    const auto& later = c.itinerary(2);
+    const auto& passes = c.itinerary(1);
+    // It stands at its start from the plan's start (the earliest release) ...
+    ASSERT_EQ(later.visits.front().station, 1u) << where;
+    EXPECT_EQ(later.visits.front().t_in, 0.0) << where;
+    // ... it still leaves only after its release, and that is no waiting.
+    EXPECT_GE(later.visits.front().t_out, 10.0 + timing::WindowModel(c.kinematics()).startExit()) << where;
+    EXPECT_EQ(later.waiting, 0.0) << where;
+    EXPECT_EQ(later.travel_time, later.arrival - 10.0) << where;
+    // Nobody drives through it meanwhile.
+    for (const auto& v : passes.visits) {
+      if (v.station == 1u) EXPECT_GE(v.t_in, later.visits.front().t_out) << where;
+    }
+    if (horizon_s == kInfiniteTime) {
+      EXPECT_TRUE(validation::validate(map, c.kinematics(), c.itineraries(), c.closures()).ok()) << where;
+      continue;
+    }
+    expectValidInWindow(c, where);
+    // The fault that left two robots at station 2: robot 1 breaks down where it is at 5 s.
+    const auto fault = c.robotFault(1, 5.0);
+    EXPECT_TRUE(fault.conflicts_after.empty()) << where << "\n" << test::explain(fault, map);
+    EXPECT_EQ(c.status(2), RobotStatus::Planned) << where;
+    expectValidInWindow(c, where + " after the fault");
+  }
+}
+
+// The gap seed 23 of the random events below met once the test above held
+// (Cascade::brake()): robot 1 breaks down on the segment into station 2 and,
+// cleared, waits there while robot 2 passes station 2; robot 2 is then late
+// there. Robot 1, still on the segment, must stay there until station 2 is
+// free. It used to brake as if it were in station 2's zone, held there on
+// top of robot 2, which then braked in turn: robot 2's plan kept leaving at
+// the old time, its delay lost (in the random events, two robots held at
+// one station).
+TEST(CoordinatorHorizonTest, ARobotWaitingOnASegmentToDriveInBrakesOnTheSegment) {
+  track::TrackMap map;  // 1 - 2 - 3 across 4 - 2 - 5
+  map.addStation({1, track::StationKind::Junction, {0.0, 0.0}, ""});
+  map.addStation({2, track::StationKind::Junction, {5.0, 0.0}, ""});
+  map.addStation({3, track::StationKind::Junction, {10.0, 0.0}, ""});
+  map.addStation({4, track::StationKind::Junction, {5.0, 5.0}, ""});
+  map.addStation({5, track::StationKind::Junction, {5.0, -5.0}, ""});
+  const auto into_2 = map.addSegment(0, 1);
+  map.addSegment(1, 2);
+  map.addSegment(1, 3);
+  map.addSegment(1, 4);
+  for (const double horizon_s : {30.0, kInfiniteTime}) {
+    const std::string where = "horizon " + std::to_string(horizon_s) + " s";
+    CoordinatorOptions options;
+    options.horizon_s = horizon_s;
+    options.follow_pass_order_on_late = false;  // the rule: whoever meets the late robot re-coordinates
+    Coordinator c(map, demoKinematics(), options);
+    c.coordinate({test::request(1, 1, 0, 2, "stops on the segment", 0.0),
+                  test::request(2, 2, 3, 4, "crosses station 2", 10.0)});
+    const auto check = [&](const EventResult& result, const std::string& what) {
+      EXPECT_TRUE(result.conflicts_after.empty()) << where << " " << what << "\n" << test::explain(result, map);
+      if (horizon_s == kInfiniteTime) {
+        const auto report = validation::validate(map, c.kinematics(), c.itineraries(), c.closures());
+        EXPECT_TRUE(report.ok()) << where << " " << what << ": " << report.summary();
+      } else {
+        expectValidInWindow(c, where + " " + what);
+      }
+    };
+    check(c.robotFault(1, 2.5, StopPlace::onSegment(into_2, 1, 2.5)), "fault");
+    check(c.faultCleared(1, 11.5), "clear");
+    // It waits on the segment: its plan from station 2 begins after robot 2's pass.
+    ASSERT_EQ(c.itinerary(1).visits.front().station, 1u) << where;
+    ASSERT_GT(c.itinerary(1).visits.front().t_in, 14.0) << where;
+    check(c.robotLate(2, 1, 10.0, 14.0), "late");
+    // Robot 2 leaves station 2 10 s later, as it said; robot 1 drives in after.
+    ASSERT_EQ(c.itinerary(2).visits[1].station, 1u) << where;
+    EXPECT_GE(c.itinerary(2).visits[1].t_out, 16.5 + 10.0) << where;
+    ASSERT_EQ(c.itinerary(1).visits.front().station, 1u) << where;
+    EXPECT_GE(c.itinerary(1).visits.front().t_in, c.itinerary(2).visits[1].t_out) << where;
+    EXPECT_EQ(c.status(1), RobotStatus::Planned) << where;
+  }
+}
+
+/// 60 random fleets, each with 24 random events (late, fault, clear, new
+/// request, the dispatcher's roll) from `seed`: after every event no conflict
+/// is left, the validator passes the window, robots not reported are
+/// untouched and nothing driven is rewritten.
+void playRandomEvents(unsigned seed) {
+  std::mt19937 rng(seed);
   CoordinatorOptions options;
   options.horizon_s = 20.0;
   std::map<std::string, int> played;
@@ -217,8 +316,8 @@ TEST(CoordinatorHorizonTest, RandomEventsBetweenRollsKeepTheWindowConflictFree) 
       }
       if (!result) continue;
       ++played[what.substr(0, what.find(' '))];
-      std::string where = "trial " + std::to_string(trial) + " step " + std::to_string(step) + " (" + what +
-                          " at " + std::to_string(c.now()) + " s)";
+      std::string where = "seed " + std::to_string(seed) + " trial " + std::to_string(trial) + " step " +
+                          std::to_string(step) + " (" + what + " at " + std::to_string(c.now()) + " s)";
       for (const auto& change : result->changes) {
         where += "\n  " + std::to_string(change.robot) + " " + toString(change.what) + " " +
                  toString(change.strategy) + ": " + change.why;
@@ -231,9 +330,23 @@ TEST(CoordinatorHorizonTest, RandomEventsBetweenRollsKeepTheWindowConflictFree) 
     }
   }
   for (const char* kind : {"late", "fault", "clear", "request", "roll"}) {
-    EXPECT_GT(played[kind], 5) << kind;
+    EXPECT_GT(played[kind], 5) << "seed " << seed << ": " << kind;
   }
 }
+
+class CoordinatorHorizonSeedTest : public ::testing::TestWithParam<unsigned> {};
+
+TEST_P(CoordinatorHorizonSeedTest, RandomEventsBetweenRollsKeepTheWindowConflictFree) {
+  playRandomEvents(GetParam());
+}
+
+// Seeds 23-40. At f71a809, 9 of them failed, each on the gap of the test
+// above; with only that closed, seed 23 met a robot waiting on a segment to
+// drive into its first station that braked as if it were in that zone
+// (Cascade::brake()). Of seeds 1-100, 41 failed at f71a809 and 1 does now
+// (58: a joint plan of the config-space fallback into a station where
+// another robot parks for good, at the window's end).
+INSTANTIATE_TEST_SUITE_P(Seeds23To40, CoordinatorHorizonSeedTest, ::testing::Range(23u, 41u));
 
 }  // namespace
 }  // namespace rail_planner::coordination
