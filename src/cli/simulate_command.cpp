@@ -49,6 +49,7 @@ struct SimulateArguments {
   double late_tolerance_s = 0.0;
   std::string window;  // "T0,T1"
   bool validate = false;
+  bool no_pass_order = false;
   std::uint64_t seed = 1;
   std::string out;
 };
@@ -162,6 +163,7 @@ void runSimulate(const SimulateArguments& args) {
   options.hours = args.hours;
   options.seed = args.seed;
   options.validate_plans = args.validate;
+  options.pass_order = !args.no_pass_order;
   options.speed_noise = args.speed_noise;
   options.dispatcher = args.dispatcher == "greedy" ? tasks::Algorithm::Greedy : tasks::Algorithm::RegretLocalSearch;
   if (args.horizon_s > 0.0) options.horizon_s = args.horizon_s;
@@ -280,6 +282,9 @@ void registerSimulateCommand(CLI::App& app) {
       ->check(pairOf("T0,T1", 1));
   command->add_flag("--validate", args->validate,
                     "put every plan the session makes through the independent validator (slower; exit 3 on an invalid one)");
+  command->add_flag("--no-pass-order", args->no_pass_order,
+                    "robots drive their plans without keeping the station pass order (by default a robot holds at a "
+                    "zone's edge until the robot planned there before it has left)");
   command->add_option("--seed", args->seed, "the seed: the same seed gives the same trace")->required();
   command->add_option("--out", args->out, "output directory (trace.jsonl, spacetime.svg, throughput.svg)")->required();
   command->callback([args]() { runSimulate(*args); });

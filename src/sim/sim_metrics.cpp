@@ -45,6 +45,7 @@ std::string metricsTable(const SimMetrics& m) {
   row("coordinating calls", count(m.coordinated_calls));
   row("late events", count(m.late_events));
   row("lag events", count(m.lag_events));
+  row("pass-order holds", count(m.pass_order_holds) + num(m.pass_order_hold_s, " (%.0f robot-seconds)"));
   row("faults / repairs", count(m.faults) + " / " + count(m.repairs) + " (" + count(m.faults_on_segments) +
                               " on segments)");
   row("delays", count(m.delays));

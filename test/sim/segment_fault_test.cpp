@@ -162,11 +162,14 @@ TEST(SimulatorSegmentFaultTest, ARobotBrokenDownOnASegmentIsRoutedAroundAndDrive
 // announced went to the station after the first visit of 587 in its route's
 // history (586, refused: not on its remaining route), so it drove on 0.87 s
 // late unannounced and met robot 5 in station 1079's zone at 1,369 s. Now
-// the station after its latest visit of 587 (588) takes the lag.
+// the station after its latest visit of 587 (588) takes the lag. The robots
+// drive blind here (no pass order): keeping it, robot 5 holds at 579 at
+// 25 s and the day takes another course, which no longer passes this case.
 TEST(SimulatorSegmentFaultTest, ARobotRepairedInAZoneItWasLeavingAnnouncesItsLagAtTheStationAhead) {
   SimulatorOptions o;
   o.hours = 1.0;
   o.seed = 18;
+  o.pass_order = false;
   o.validate_plans = true;
   test::withDemoFaults(o.faults);
   std::ostringstream trace;

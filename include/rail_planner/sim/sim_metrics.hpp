@@ -33,6 +33,8 @@ struct SimMetrics {
   std::size_t coordinated_calls = 0;    ///< session calls that ran the coordinator
   std::size_t late_events = 0;          ///< late reports that became events
   std::size_t lag_events = 0;           ///< a robot's exact lag behind its plan (> 0.5 s) announced as a late event
+  std::size_t pass_order_holds = 0;     ///< a robot stopped at a zone's edge until the robot before it in the pass order left
+  double pass_order_hold_s = 0.0;       ///< robot-seconds at those stop lines (sampled)
   std::size_t faults = 0;
   std::size_t faults_on_segments = 0;   ///< of those, breakdowns between stations (on a segment)
   std::size_t repairs = 0;

@@ -39,6 +39,13 @@ struct SimulatorOptions {
   common::Time stream_until_s = common::kInfiniteTime;
   /// A leg into a station another robot's plan ends at waits up to this long, then goes anyway.
   double lock_patience_s = 120.0;
+  /// The robots keep the station pass order of the session's current plan
+  /// (timing::stationPassOrder(), as the LCM robot agent does): a robot's
+  /// front enters a station zone only once the robot planned there before it
+  /// has left (from the true positions); until then it holds at the zone's
+  /// edge (MotionModel::holdBefore) and is late by the hold. false: robots
+  /// drive their plans blind (the safety checker sees what a lag does).
+  bool pass_order = true;
   /// Every plan the session produces goes through validation::validate() (for tests: O(fleet) per event).
   bool validate_plans = false;
   /// The trace (JSON lines) goes here; nullptr: none.
@@ -83,7 +90,10 @@ struct SimResult {
  *  - **Motion.** Each robot drives its plan with a sim::MotionModel (the one
  *    motion model, shared with the LCM robot agent), with speed noise; every
  *    sample it reports its position (FleetSession::reportPosition: late
- *    beyond the tolerance becomes a late event).
+ *    beyond the tolerance becomes a late event). With
+ *    SimulatorOptions::pass_order it keeps the plan's station pass order:
+ *    re-checked at every sample and new plan, it holds at a zone's edge
+ *    while the robot planned there before it has not left that zone.
  *  - **Faults.** A breakdown stops the robot (robotFault: its track closed,
  *    the others routed around) and goes to the dispatcher (robotFaulted);
  *    the delivery it carried, and any of its deliveries no one else has now,

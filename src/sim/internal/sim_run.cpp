@@ -174,6 +174,7 @@ void SimRun::onSample(common::Time t) {
   for (Bot& b : bots_) {
     b.model->advanceTo(t);
     account(b);
+    trackZones(b, t);
     const MotionState s = b.model->state();
     positions.push_back({b.spec.id, s.station, s.segment, s.from, s.to, s.offset_m});
   }
@@ -201,6 +202,10 @@ void SimRun::onSample(common::Time t) {
     if (s.mode == MotionMode::Waiting && b.leg_issued && b.phase != Phase::Idle) m_.waiting_s += options_.sample_period_s;
   }
   for (Bot& b : bots_) stepRobot(b, t);
+  for (Bot& b : bots_) {
+    followPassOrder(b, t);
+    if (b.holding) m_.pass_order_hold_s += options_.sample_period_s;
+  }
   if (options_.progress && t >= next_progress_) {
     options_.progress(t, end_);
     next_progress_ = t + options_.progress_every_s;
@@ -559,6 +564,91 @@ void SimRun::announceLag(Bot& b, common::Time t) {
   took(late, b.spec.id, t, msSince(start), nullptr);
 }
 
+// ------------------------------------------------------- the pass order --
+
+void SimRun::trackZones(Bot& b, common::Time t) {
+  // The zones its body is in (the safety checker's rule: the centre within
+  // (L_n + L_a) / 2 of the station), from its true position.
+  const MotionState s = b.model->state();
+  std::set<common::StationIndex> now;
+  if (s.station != common::kNoStation) {
+    now.insert(s.station);
+  } else if (s.segment != common::kNoSegment) {
+    const track::Kinematics& k = scenario_.workshop.kinematics;
+    const double reach = 0.5 * (k.station_zone_m + k.robot_length_m) - 1e-6;
+    if (s.offset_m < reach) now.insert(s.from);
+    if (session_.map().segment(s.segment).length_m - s.offset_m < reach) now.insert(s.to);
+  }
+  for (const common::StationIndex z : b.zones) {
+    if (now.count(z) == 0) b.left_at[z] = t;
+  }
+  b.zones = std::move(now);
+}
+
+std::optional<std::size_t> SimRun::aheadAt(const Bot& b, std::size_t bot_index, std::size_t k) {
+  if (pass_order_dirty_) {
+    std::vector<timing::Itinerary> plans;
+    plans.reserve(bots_.size());
+    for (const Bot& o : bots_) plans.push_back(session_.coordinator().itinerary(o.spec.id));
+    pass_order_ = timing::stationPassOrder(plans);
+    pass_order_dirty_ = false;
+  }
+  const auto& order = pass_order_[bot_index];
+  if (k >= order.size() || !order[k] || order[k]->itinerary == bot_index) return std::nullopt;
+  const std::size_t ahead = order[k]->itinerary;
+  const Bot& p = bots_[ahead];
+  const common::StationIndex station = b.model->reservation()->visits[k].station;
+  if (p.zones.count(station) != 0) return ahead;  // its body is in the zone
+  const timing::Visit& before = session_.coordinator().itinerary(p.spec.id).visits[order[k]->visit];
+  if (!std::isfinite(before.t_out)) return ahead;  // it holds the station until further notice
+  // A robot is never ahead of its plan: it has left from that visit once it
+  // left the zone at its planned exit or later.
+  const auto left = p.left_at.find(station);
+  if (left != p.left_at.end() && left->second >= before.t_out - 1e-6) return std::nullopt;
+  return ahead;
+}
+
+void SimRun::noteHeld(Bot& b, common::Time t) {
+  if (b.holding || !b.model->atStopLine()) return;
+  // It stopped at the line since the last check (the line is set at a check
+  // and holds it, between checks too, until lifted at a later one).
+  b.holding = true;
+  ++m_.pass_order_holds;
+  const timing::Itinerary& driven = *b.model->reservation();
+  trace_.write(TraceLine(t, "pass_hold").add("robot", b.spec.id)
+                   .add("station", session_.map().station(driven.visits[*b.model->heldBefore()].station).id)
+                   .add("behind", b.hold_behind).add("lag_s", b.model->lag()));
+}
+
+void SimRun::followPassOrder(Bot& b, common::Time t) {
+  if (!options_.pass_order || !b.model->hasReservation()) return;
+  noteHeld(b, t);  // before the line moves: a hold that ends now counts too
+  const std::size_t me = index_.at(b.spec.id);
+  const timing::Itinerary& plan = session_.coordinator().itinerary(b.spec.id);
+  const timing::Itinerary& driven = *b.model->reservation();
+  std::optional<std::size_t> line;
+  // Only on the session's plan (a plan it refused has other visits).
+  const bool same = plan.visits.size() == driven.visits.size() && plan.arrival == driven.arrival;
+  if (same && !b.faulted) {
+    if (const auto next = b.model->nextEntry()) {
+      for (std::size_t k = *next; k < driven.visits.size(); ++k) {
+        if (const auto ahead = aheadAt(b, me, k)) {
+          line = k;
+          b.hold_behind = bots_[*ahead].spec.id;
+          break;
+        }
+      }
+    }
+  }
+  b.model->holdBefore(line);
+  if (b.model->atStopLine()) {
+    noteHeld(b, t);
+  } else if (b.holding) {
+    b.holding = false;
+    trace_.write(TraceLine(t, "pass_go").add("robot", b.spec.id).add("lag_s", b.model->lag()));
+  }
+}
+
 void SimRun::account(Bot& b) {
   const double arc = b.model->state().arc_length_m;
   if (arc > b.last_arc_m) m_.distance_m += arc - b.last_arc_m;
@@ -606,6 +696,7 @@ void SimRun::syncPlan(Bot& b, common::Time t) {
   }
   b.model->advanceTo(t);
   account(b);
+  if (options_.pass_order) noteHeld(b, t);  // the new reservation lifts its stop line
   if (const auto refused = b.model->setReservation(plan, t)) {
     if (resumed) {  // it stays where it stands
       b.model->fault(t);
@@ -618,6 +709,8 @@ void SimRun::syncPlan(Bot& b, common::Time t) {
   b.last_arc_m = b.model->state().arc_length_m;
   trace_.write(TraceLine(t, "plan").add("robot", b.spec.id).add("visits", static_cast<std::int64_t>(plan.visits.size()))
                    .add("arrival", plan.arrival).add("lag_s", b.model->lag()));
+  pass_order_dirty_ = true;
+  followPassOrder(b, t);  // the new reservation lifted its stop line
   announceLag(b, t);
   if (t <= options_.window_to_s) {
     const bool touches = plan.visits.front().t_in <= options_.window_to_s && plan.visits.back().t_out >= options_.window_from_s;

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <vector>
 
@@ -17,6 +18,7 @@
 #include "rail_planner/sim/simulator.hpp"
 #include "rail_planner/sim/trace_writer.hpp"
 #include "rail_planner/tasks/dispatcher.hpp"
+#include "rail_planner/timing/pass_order.hpp"
 
 namespace rail_planner::sim::internal {
 
@@ -54,6 +56,11 @@ class SimRun {
     common::Duration pending_delay_s = 0.0;
     common::Time announced_at = -common::kInfiniteTime;  ///< its last announcement of its lag
     common::Duration announced_lag_s = 0.0;  ///< the lag it announced last (0: caught up since)
+    /// The station zones its body is in (at its last sample), and when it last left each.
+    std::set<common::StationIndex> zones;
+    std::map<common::StationIndex, common::Time> left_at;
+    bool holding = false;  ///< it stands at a pass-order stop line (counted)
+    common::RobotId hold_behind = 0;  ///< the robot its stop line waits for
     /// When each plan it took started (for the window), and the plans that touch the window.
     std::vector<std::pair<common::Time, std::optional<timing::Itinerary>>> window_log;
   };
@@ -78,6 +85,13 @@ class SimRun {
   void tryDelay(Bot& b, common::Time t);
   void account(Bot& b);
   void announceLag(Bot& b, common::Time t);
+  // ---- the pass order (SimulatorOptions::pass_order)
+  void trackZones(Bot& b, common::Time t);
+  void followPassOrder(Bot& b, common::Time t);
+  /// Counts and traces a hold when b stands at its stop line and was not counted yet.
+  void noteHeld(Bot& b, common::Time t);
+  /// @return the robot ahead of b at visit k that has not left its zone yet (nullopt: clear)
+  std::optional<std::size_t> aheadAt(const Bot& b, std::size_t bot_index, std::size_t k);
   // ---- the session and the dispatcher
   void took(const session::SessionResult& result, common::RobotId robot, common::Time t, double wall_ms,
             const char* what);
@@ -121,6 +135,9 @@ class SimRun {
   std::vector<common::Time> completions_;
   std::vector<std::string> invalid_plans_;
   common::Time next_progress_ = 0.0;
+  /// timing::stationPassOrder() of the session's plans (itinerary i: bots_[i]); stale when pass_order_dirty_.
+  std::vector<std::vector<std::optional<timing::StationPredecessor>>> pass_order_;
+  bool pass_order_dirty_ = true;
 };
 
 }  // namespace rail_planner::sim::internal
