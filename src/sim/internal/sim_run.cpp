@@ -605,6 +605,15 @@ std::optional<std::size_t> SimRun::aheadAt(const Bot& b, std::size_t bot_index, 
   // left the zone at its planned exit or later.
   const auto left = p.left_at.find(station);
   if (left != p.left_at.end() && left->second >= before.t_out - 1e-6) return std::nullopt;
+  // Or, driving that plan, its front has entered that zone (or one after it)
+  // and its body is out of it: it has passed (a re-plan may have moved the
+  // visit's times past the exit it made).
+  const timing::Itinerary& its_plan = session_.coordinator().itinerary(p.spec.id);
+  const auto& driven = p.model->reservation();
+  if (driven && driven->visits.size() == its_plan.visits.size() && driven->arrival == its_plan.arrival) {
+    const auto next = p.model->nextEntry();
+    if (!next || *next > order[k]->visit) return std::nullopt;
+  }
   return ahead;
 }
 
