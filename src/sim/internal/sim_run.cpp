@@ -599,7 +599,11 @@ std::optional<std::size_t> SimRun::aheadAt(const Bot& b, std::size_t bot_index, 
   const Bot& p = bots_[ahead];
   const common::StationIndex station = b.model->reservation()->visits[k].station;
   if (p.zones.count(station) != 0) return ahead;  // its body is in the zone
-  const timing::Visit& before = session_.coordinator().itinerary(p.spec.id).visits[order[k]->visit];
+  const timing::Itinerary& its_plan = session_.coordinator().itinerary(p.spec.id);
+  if (order[k]->visit >= its_plan.visits.size()) {
+    throw std::logic_error("[Simulator] the pass order is older than robot " + std::to_string(p.spec.id) + "'s plan");
+  }
+  const timing::Visit& before = its_plan.visits[order[k]->visit];
   if (!std::isfinite(before.t_out)) return ahead;  // it holds the station until further notice
   // A robot is never ahead of its plan: it has left from that visit once it
   // left the zone at its planned exit or later.
@@ -608,7 +612,6 @@ std::optional<std::size_t> SimRun::aheadAt(const Bot& b, std::size_t bot_index, 
   // Or, driving that plan, its front has entered that zone (or one after it)
   // and its body is out of it: it has passed (a re-plan may have moved the
   // visit's times past the exit it made).
-  const timing::Itinerary& its_plan = session_.coordinator().itinerary(p.spec.id);
   const auto& driven = p.model->reservation();
   if (driven && driven->visits.size() == its_plan.visits.size() && driven->arrival == its_plan.arrival) {
     const auto next = p.model->nextEntry();
@@ -677,6 +680,7 @@ void SimRun::took(const session::SessionResult& r, common::RobotId robot, common
     return;
   }
   if (!r.coordinated) return;
+  pass_order_dirty_ = true;  // plans changed (also of robots that do not take them now)
   ++m_.coordinated_calls;
   planning_ms_.push_back(wall_ms);
   m_.replans += r.event.replanned().size();
@@ -692,6 +696,7 @@ void SimRun::took(const session::SessionResult& r, common::RobotId robot, common
 }
 
 void SimRun::syncPlan(Bot& b, common::Time t) {
+  pass_order_dirty_ = true;
   const timing::Itinerary& plan = session_.coordinator().itinerary(b.spec.id);
   if (plan.empty()) return;
   bool resumed = false;
@@ -718,7 +723,6 @@ void SimRun::syncPlan(Bot& b, common::Time t) {
   b.last_arc_m = b.model->state().arc_length_m;
   trace_.write(TraceLine(t, "plan").add("robot", b.spec.id).add("visits", static_cast<std::int64_t>(plan.visits.size()))
                    .add("arrival", plan.arrival).add("lag_s", b.model->lag()));
-  pass_order_dirty_ = true;
   followPassOrder(b, t);  // the new reservation lifted its stop line
   announceLag(b, t);
   if (t <= options_.window_to_s) {
