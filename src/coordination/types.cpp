@@ -27,6 +27,8 @@ FallbackFigures& FallbackFigures::operator+=(const FallbackFigures& other) {
   robots_moved += other.robots_moved;
   knots_found += other.knots_found;
   knots_untied += other.knots_untied;
+  work += other.work;
+  limited += other.limited;
   if (!other.last_status.empty()) last_status = other.last_status;
   return *this;
 }

@@ -43,7 +43,8 @@ constexpr double kPrioritizedShare = 0.5;
 PlanStatus planStatusOf(const ConfigSpaceResult& result) {
   switch (result.status) {
     case ConfigSpaceStatus::Solved: return PlanStatus::Success;
-    case ConfigSpaceStatus::Timeout: return PlanStatus::Timeout;
+    case ConfigSpaceStatus::Timeout:
+    case ConfigSpaceStatus::WorkLimit: return PlanStatus::Timeout;
     case ConfigSpaceStatus::Interrupted: return PlanStatus::Interrupted;
     case ConfigSpaceStatus::NoSolution:
       return result.message.find("cannot reach") != std::string::npos ? PlanStatus::NoPath

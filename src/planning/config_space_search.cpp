@@ -26,6 +26,7 @@ const char* toString(ConfigSpaceStatus status) {
     case ConfigSpaceStatus::Solved: return "solved";
     case ConfigSpaceStatus::NoSolution: return "no_solution";
     case ConfigSpaceStatus::StepLimit: return "step_limit";
+    case ConfigSpaceStatus::WorkLimit: return "work_limit";
     case ConfigSpaceStatus::Timeout: return "timeout";
     case ConfigSpaceStatus::Interrupted: return "interrupted";
   }
@@ -102,6 +103,7 @@ class Search {
     }
     if (result.status == ConfigSpaceStatus::Solved && options_.remove_returns) removeReturns(result.plan);
     result.pibt_calls = pibt_calls_;
+    result.work = static_cast<std::uint64_t>(pibt_calls_) * starts_.size();
     result.runtime_s = std::chrono::duration<double>(Clock::now() - started_).count();
     return result;
   }
@@ -162,6 +164,18 @@ class Search {
     return order;
   }
 
+  // True (with WorkLimit) when one more generator run would take the work
+  // past the budget.
+  bool spent(ConfigSpaceResult& result) const {
+    if (options_.max_work == 0) return false;
+    const auto next = static_cast<std::uint64_t>(pibt_calls_ + 1) * starts_.size();
+    if (next <= options_.max_work) return false;
+    result.status = ConfigSpaceStatus::WorkLimit;
+    result.message = "work budget of " + std::to_string(options_.max_work) + " robot placements spent (" +
+                     std::to_string(pibt_calls_) + " configurations generated)";
+    return true;
+  }
+
   bool generate(const Configuration& from, const std::vector<std::uint32_t>& order,
                 const LowNode* constraint, Configuration& to) {
     constraints_.clear();
@@ -181,7 +195,7 @@ class Search {
     result.plan.configurations.push_back(q);
     Configuration next;
     while (q != goals_) {
-      if (stop(result)) {
+      if (stop(result) || spent(result)) {
         result.plan.configurations.clear();
         return;
       }
@@ -239,6 +253,10 @@ class Search {
       if (node->pending.empty()) {
         open.pop_back();
         continue;
+      }
+      if (spent(result)) {
+        result.nodes = nodes_.size();
+        return;
       }
       const LowNode* constraint = node->pending.front();
       node->pending.pop_front();

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <random>
 #include <string>
@@ -120,7 +121,6 @@ std::vector<Request> reversed(const std::vector<StationIndex>& at) {
 CoordinatorOptions withFallback(bool on) {
   CoordinatorOptions options;
   options.joint_fallback = on;
-  options.joint_time_limit_s = 30.0;
   return options;
 }
 
@@ -217,7 +217,6 @@ void randomFaults(std::uint32_t seed, double horizon_s) {
   const std::string where0 = "seed " + std::to_string(seed);
   CoordinatorOptions options = withFallback(true);
   options.horizon_s = horizon_s;
-  options.joint_time_limit_s = 10.0;
   Coordinator c(map, track::Kinematics{}, options);  // 2 m lattice: the defaults fit L_a + L_n
   const int robots = 6 + static_cast<int>(seed % 5);
   c.coordinate(test::randomRequests(rng, map, robots));
@@ -281,6 +280,76 @@ TEST(JointFallbackTest, RandomFleetsWithFaultsGetEveryoneHomeWithARollingHorizon
     SCOPED_TRACE(seed);
     randomFaults(seed, 60.0);
   }
+}
+
+/// What a run of the dense fleet of `seed` (whole plans, 4 faults) ends
+/// with: every robot's status and visits, and the fallback's totals.
+struct DenseRun {
+  std::vector<std::string> robots;  // "id status: station t_in t_out ..." (%a: every bit)
+  FallbackFigures totals;
+};
+
+DenseRun denseRun(std::uint32_t seed, const CoordinatorOptions& options) {
+  std::mt19937 rng(seed);
+  const auto map = rail_planner::test::randomLatticeTrack(seed, 7, 8, 0.15);
+  Coordinator c(map, track::Kinematics{}, options);
+  c.coordinate(test::randomRequests(rng, map, 14 + static_cast<int>(seed % 10)));
+  Time t = 0.0;
+  for (int event = 0; event < 4; ++event) {
+    t += std::uniform_real_distribution<double>(1.0, 6.0)(rng);
+    const auto robot = test::randomRobot(rng, c, {RobotStatus::Planned});
+    if (!robot) break;
+    c.robotFault(*robot, t);
+    EXPECT_NO_FATAL_FAILURE(expectValid(c, "seed " + std::to_string(seed) + " event " + std::to_string(event)));
+  }
+  DenseRun run;
+  run.totals = c.fallbackTotals();
+  for (const RobotId id : c.robots()) {
+    std::string line = std::to_string(id) + " " + toString(c.status(id)) + ":";
+    char buffer[96];
+    for (const auto& v : c.itinerary(id).visits) {
+      std::snprintf(buffer, sizeof buffer, " %u %a %a", v.station, v.t_in, v.t_out);
+      line += buffer;
+    }
+    run.robots.push_back(line);
+  }
+  return run;
+}
+
+void expectSameRun(const DenseRun& a, const DenseRun& b, const std::string& where) {
+  EXPECT_EQ(a.robots, b.robots) << where;
+  EXPECT_EQ(a.totals.searches, b.totals.searches) << where;
+  EXPECT_EQ(a.totals.solved, b.totals.solved) << where;
+  EXPECT_EQ(a.totals.work, b.totals.work) << where;
+  EXPECT_EQ(a.totals.limited, b.totals.limited) << where;
+  EXPECT_EQ(a.totals.last_status, b.totals.last_status) << where;
+}
+
+TEST(JointFallbackTest, TheWorkBudgetMakesRunsRepeatable) {
+  // The fallback's searches end on their work budget, not the wall clock:
+  // the same inputs give bit-identical results on every run, with the clock
+  // as a safety net far above the budget or off. A budget small enough to
+  // bind (the searches stop short, work_limit) repeats as well.
+  std::size_t limited = 0;
+  std::size_t searched = 0;
+  for (const std::uint32_t seed : {3u, 4u, 5u, 6u, 13u}) {
+    const std::string where = "seed " + std::to_string(seed);
+    CoordinatorOptions options;  // the default budget and safety net
+    const DenseRun first = denseRun(seed, options);
+    expectSameRun(first, denseRun(seed, options), where + ", run twice");
+    options.joint_time_limit_s = common::kInfiniteTime;
+    expectSameRun(first, denseRun(seed, options), where + ", no wall clock");
+    searched += first.totals.searches;
+    CoordinatorOptions tight;
+    tight.joint_max_work = 2000;
+    const DenseRun cut = denseRun(seed, tight);
+    tight.joint_time_limit_s = common::kInfiniteTime;
+    expectSameRun(cut, denseRun(seed, tight), where + ", budget binding");
+    limited += cut.totals.limited;
+    EXPECT_LE(cut.totals.work, cut.totals.searches * tight.joint_max_work) << where;
+  }
+  EXPECT_GT(searched, 0u);
+  EXPECT_GT(limited, 0u) << "no search reached the small budget";
 }
 
 TEST(JointFallbackTest, OffByOptionNothingChanges) {

@@ -216,6 +216,49 @@ TEST(ConfigSpaceSolverTest, SameSeedSamePlan) {
   EXPECT_EQ(a.pibt_calls, b.pibt_calls);
 }
 
+TEST(ConfigSpaceSolverTest, TheWorkBudgetStopsAtTheSamePointOnEveryRun) {
+  // max_work counts robot placements (generator runs x robots): a budget
+  // short of what the search needs stops it with WorkLimit after exactly
+  // max_work / robots runs, whatever the clock; one that covers the search
+  // leaves the plan as it is without a budget.
+  const auto grid = test::randomGrid(11, 16, 16, 0.25);
+  const auto instance = test::randomInstance(grid.track, 50, 11);
+  const std::uint64_t robots = instance.starts.size();
+  const ConfigSpaceSolver solver(grid.track);
+  const auto free = solver.solve(instance.starts, instance.goals, lacam(7));
+  ASSERT_EQ(free.status, ConfigSpaceStatus::Solved) << free.message;
+  ASSERT_GT(free.pibt_calls, 2u);
+  EXPECT_EQ(free.work, free.pibt_calls * robots);
+  ConfigSpaceOptions covered = lacam(7);
+  covered.max_work = free.work;
+  const auto within = solver.solve(instance.starts, instance.goals, covered);
+  ASSERT_EQ(within.status, ConfigSpaceStatus::Solved) << within.message;
+  EXPECT_EQ(within.plan.configurations, free.plan.configurations);
+  EXPECT_EQ(within.work, free.work);
+  ConfigSpaceOptions short_of = lacam(7);
+  short_of.max_work = free.work / 2;
+  for (const double clock : {60.0, 1e9}) {  // a safety net far above, or none
+    short_of.time_limit_s = clock;
+    const auto a = solver.solve(instance.starts, instance.goals, short_of);
+    const auto b = solver.solve(instance.starts, instance.goals, short_of);
+    EXPECT_EQ(a.status, ConfigSpaceStatus::WorkLimit);
+    EXPECT_STREQ(toString(a.status), "work_limit");
+    EXPECT_TRUE(a.plan.configurations.empty());
+    EXPECT_EQ(a.pibt_calls, short_of.max_work / robots);
+    EXPECT_LE(a.work, short_of.max_work);
+    EXPECT_EQ(b.status, a.status);
+    EXPECT_EQ(b.pibt_calls, a.pibt_calls);
+    EXPECT_EQ(b.nodes, a.nodes);
+  }
+  // PIBT alone: the budget binds before its step limit.
+  ConfigSpaceOptions pibt = short_of;
+  pibt.algorithm = ConfigSpaceAlgorithm::Pibt;
+  pibt.max_work = 3 * robots;
+  const auto steps = solver.solve(instance.starts, instance.goals, pibt);
+  EXPECT_EQ(steps.status, ConfigSpaceStatus::WorkLimit);
+  EXPECT_EQ(steps.pibt_calls, 3u);
+}
+
 TEST(ConfigSpaceSolverTest, InterruptAndTimeLimitStopCleanly) {
   const auto grid = test::randomGrid(5, 20, 20, 0.2);
   const auto instance = test::randomInstance(grid.track, 60, 5);

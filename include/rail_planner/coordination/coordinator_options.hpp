@@ -5,6 +5,7 @@
 // Included by coordinator.hpp.
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 
 #include "rail_planner/common/types.hpp"
 
@@ -54,8 +55,21 @@ struct CoordinatorOptions {
   /// config-space solver (LaCAM), together with the robots standing in their
   /// way; every other robot keeps its plan bit for bit (see Coordinator).
   bool joint_fallback = true;
-  /// Wall-clock limit of each config-space search of the fallback.
-  double joint_time_limit_s = 2.0;
+  /// Work budget of each config-space search of the fallback, in robot
+  /// placements (planning::ConfigSpaceOptions::max_work: a search of n robots
+  /// generates at most joint_max_work / n configurations). The primary limit:
+  /// it ends a search at the same point on every run, so rolls, tests and
+  /// figures repeat whatever the machine's load. 0: none. The default is
+  /// about what 2 s of one core generates (the former wall-clock limit, on
+  /// an idle machine; thread CPU time, Release): 10-20 robots on small
+  /// lattices place about 13 million robots a second, 1,000 robots on the
+  /// 20,000-station fabs about 6 million (plus the distance tables, which
+  /// the budget does not count: one search per robot over the track).
+  std::uint64_t joint_max_work = 16'000'000;
+  /// Wall-clock limit of each config-space search of the fallback: only a
+  /// safety net far above what the work budget takes (a search that reaches
+  /// it ends where the machine's load says, and results no longer repeat).
+  double joint_time_limit_s = 60.0;
   /// robotLate() (issue 15 item 4): besides the rule (the robots in conflict
   /// with the late plan wait or replan), the late robot's delay carried along
   /// the pass order of the plans (timing::retimeAlongPassOrder(): the robots

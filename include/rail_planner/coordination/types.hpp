@@ -5,6 +5,7 @@
 // and what coordinate() and each event report (CoordinationReport,
 // EventResult). Included by coordinator.hpp.
 #include <cstddef>
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -105,6 +106,8 @@ struct FallbackFigures {
   std::size_t robots_moved = 0;      ///< robots whose plan the joint plans changed (held or in the way)
   std::size_t knots_found = 0;       ///< standing knots seen
   std::size_t knots_untied = 0;      ///< of those, every robot planned
+  std::uint64_t work = 0;            ///< the searches' work (planning::ConfigSpaceResult::work), summed
+  std::size_t limited = 0;           ///< searches stopped by the work budget or the wall clock
   std::string last_status;           ///< the last search's status, or why the fallback gave up ("" if none)
 
   FallbackFigures& operator+=(const FallbackFigures& other);

@@ -17,13 +17,15 @@ enum class ConfigSpaceStatus {
   NoSolution,   ///< proven: no sequence of legal steps gets everyone to the goals
                 ///< (a goal unreachable, or the whole configuration space searched)
   StepLimit,    ///< PIBT alone (incomplete) reached its step limit short of the goals
+  WorkLimit,    ///< the work budget (ConfigSpaceOptions::max_work) was spent first
   Timeout,      ///< the time limit was reached first
   Interrupted   ///< the interrupt flag was raised
 };
 
 /**
  * @param status a status
- * @return "solved", "no_solution", "step_limit", "timeout" or "interrupted"
+ * @return "solved", "no_solution", "step_limit", "work_limit", "timeout" or
+ *         "interrupted"
  */
 const char* toString(ConfigSpaceStatus status);
 
@@ -39,9 +41,20 @@ enum class ConfigSpaceAlgorithm {
 };
 
 /// Limits and the seed of ConfigSpaceSolver::solve().
+///
+/// Two limits: the work budget (max_work) ends a search at the same point on
+/// every run and machine, whatever the load; the wall clock (time_limit_s)
+/// does not, so where results must repeat (the coordinator's fallback, tests,
+/// benchmarks) the budget should bind first and the clock only be a safety net.
 struct ConfigSpaceOptions {
   ConfigSpaceAlgorithm algorithm = ConfigSpaceAlgorithm::Lacam;
   double time_limit_s = 10.0;                         ///< wall clock for the call
+  /// The work budget, in robot placements: each configuration the generator
+  /// (PIBT) builds costs the number of robots (its work grows with them), so
+  /// a search of n robots stops with WorkLimit before its generator run that
+  /// would take the work past max_work / n runs. Counted in
+  /// ConfigSpaceResult::work; deterministic. 0: none.
+  std::uint64_t max_work = 0;
   const std::atomic<bool>* interrupt_flag = nullptr;  ///< polled; true stops the search
   std::uint64_t seed = 1;                             ///< same seed, same plan
   /// Pibt only: steps before giving up with StepLimit (0: 4 × stations + 100).
@@ -95,6 +108,7 @@ struct ConfigSpaceResult {
   StepPlan plan;               ///< on Solved; empty otherwise
   std::size_t nodes = 0;       ///< configurations generated (high-level nodes; PIBT: steps)
   std::size_t pibt_calls = 0;  ///< configuration generator runs
+  std::uint64_t work = 0;      ///< pibt_calls × robots (the unit of ConfigSpaceOptions::max_work)
   double runtime_s = 0.0;
   std::string message;         ///< why, for anything but Solved
 

@@ -257,6 +257,7 @@ void Cascade::jointFallback(EventContext& cx) {
     planning::ConfigSpaceOptions options;
     options.algorithm = planning::ConfigSpaceAlgorithm::Lacam;
     options.time_limit_s = f_.options.joint_time_limit_s;
+    options.max_work = f_.options.joint_max_work;
     options.interrupt_flag = f_.options.interrupt_flag;
     ++fig.searches;
     planning::ConfigSpaceResult found;
@@ -265,6 +266,11 @@ void Cascade::jointFallback(EventContext& cx) {
     } catch (const std::invalid_argument& e) {
       fig.last_status = e.what();
       break;
+    }
+    fig.work += found.work;
+    if (found.status == planning::ConfigSpaceStatus::WorkLimit ||
+        found.status == planning::ConfigSpaceStatus::Timeout) {
+      ++fig.limited;
     }
     fig.last_status = planning::toString(found.status);
     if (!found) {
