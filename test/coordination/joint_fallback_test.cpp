@@ -282,6 +282,38 @@ TEST(JointFallbackTest, RandomFleetsWithFaultsGetEveryoneHomeWithARollingHorizon
   }
 }
 
+/// Dense random fleets (14-23 robots on a 7 x 8 lattice) with faults, whole
+/// plans: the joint plan is taken only when its timing is conflict-free, and
+/// these seeds once gave plans that met themselves, so those robots stayed
+/// held: a held robot's fixed drive to where it would stand passed the
+/// station another member stood at from the joint plan's start (4, 5, 6, 13;
+/// 3, 130, 168: the other stood in front of it at the station it was in),
+/// or a member left standing at its goal kept its old plan, which drove on
+/// and came back there (295).
+TEST(JointFallbackTest, AHeldRobotsDriveToItsStandNeverPassesAnotherMembersStand) {
+  for (const std::uint32_t seed : {3u, 4u, 5u, 6u, 13u, 130u, 168u, 295u}) {
+    SCOPED_TRACE(seed);
+    std::mt19937 rng(seed);
+    const auto map = rail_planner::test::randomLatticeTrack(seed, 7, 8, 0.15);
+    CoordinatorOptions options = withFallback(true);
+    Coordinator c(map, track::Kinematics{}, options);
+    const int robots = 14 + static_cast<int>(seed % 10);
+    c.coordinate(test::randomRequests(rng, map, robots));
+    ASSERT_NO_FATAL_FAILURE(expectValid(c, "coordinate"));
+    Time t = 0.0;
+    for (int event = 0; event < 4; ++event) {
+      t += std::uniform_real_distribution<double>(1.0, 6.0)(rng);
+      const auto robot = test::randomRobot(rng, c, {RobotStatus::Planned});
+      if (!robot) break;
+      const std::string where = "event " + std::to_string(event) + " at " + std::to_string(t);
+      const EventResult result = c.robotFault(*robot, t);
+      ASSERT_NO_FATAL_FAILURE(expectValid(c, where)) << test::explain(result, map);
+      EXPECT_EQ(result.fallback.last_status.find("meets itself"), std::string::npos)
+          << where << ": " << result.fallback.last_status;
+    }
+  }
+}
+
 /// What a run of the dense fleet of `seed` (whole plans, 4 faults) ends
 /// with: every robot's status and visits, and the fallback's totals.
 struct DenseRun {

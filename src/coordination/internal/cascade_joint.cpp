@@ -91,16 +91,36 @@ void Cascade::jointFallback(EventContext& cx) {
   // A held robot still on its way to where it stands (it clears the way to
   // a spur) is taken from there: what it drives until then is fixed
   // (conflict-free already), and a robot following it into the station it
-  // is in now does not share its start. (Unless another robot is there now.)
-  std::vector<char> anchored(map.stationCount(), 0);
-  for (const auto& [id, p] : where) anchored[p.anchor.station] = 1;
+  // is in now does not share its start. Not when another robot is taken at
+  // a station of that drive: that one stands there from the joint plan's
+  // start on, and the fixed drive would pass it. That is another robot at
+  // its stand, at a station it passes on the way, or in front of it at the
+  // station it is in now (one it follows in); the stations of such drives
+  // are kept from the robots moved on below for the same reason.
+  std::vector<int> anchored(map.stationCount(), 0);
+  std::vector<char> driven_to_stand(map.stationCount(), 0);
+  for (const auto& [id, p] : where) ++anchored[p.anchor.station];
+  const auto followsIn = [&](RobotId id, const Position& p) {
+    if (anchored[p.anchor.station] < 2) return false;
+    for (const auto& [other, q] : where) {
+      if (other != id && q.anchor.station == p.anchor.station && q.anchor.t_in < p.anchor.t_in) return true;
+    }
+    return false;
+  };
   for (auto& [id, p] : where) {
     const RobotRecord& r = f_.robots.at(id);
     const auto& visits = r.itinerary.visits;
     if (initial || r.status != RobotStatus::Held || p.at_goal || visits.back().t_out != kInfiniteTime ||
-        anchored[visits.back().station]) {
+        anchored[visits.back().station] > 0 || followsIn(id, p)) {
       continue;
     }
+    bool passes_another = false;
+    for (std::size_t k = p.index + 1; k + 1 < visits.size() && !passes_another; ++k) {
+      passes_another = anchored[visits[k].station] > 0;
+    }
+    if (passes_another) continue;
+    for (std::size_t k = p.index + 1; k < visits.size(); ++k) driven_to_stand[visits[k].station] = 1;
+    --anchored[p.anchor.station];
     p.index = visits.size() - 1;
     p.at_goal = true;
     p.anchor.prefix.assign(visits.begin(), visits.end() - 1);
@@ -108,7 +128,7 @@ void Cascade::jointFallback(EventContext& cx) {
     p.anchor.t_in = visits.back().t_in;
     p.anchor.earliest_departure = std::max(p.anchor.earliest_departure, visits.back().t_in);
     p.commit_until = kInfiniteTime;
-    anchored[p.anchor.station] = 1;
+    ++anchored[p.anchor.station];
   }
   // Two robots at one station: the one in front (its front still in the
   // zone) and one driving in behind it. The one in front is taken at its
@@ -125,7 +145,10 @@ void Cascade::jointFallback(EventContext& cx) {
       Position& p = where.at(front);
       const auto& visits = f_.robots.at(front).itinerary.visits;
       const std::size_t next = p.anchor.prefix.size() + 1;
-      if (p.at_goal || next >= visits.size() || at.count(visits[next].station)) continue;
+      if (p.at_goal || next >= visits.size() || at.count(visits[next].station) ||
+          driven_to_stand[visits[next].station]) {
+        continue;
+      }
       p.index = next;
       p.at_goal = next + 1 == visits.size();
       p.anchor.prefix.assign(visits.begin(), visits.begin() + static_cast<std::ptrdiff_t>(next));
@@ -346,8 +369,10 @@ void Cascade::jointFallback(EventContext& cx) {
     for (std::size_t i = 0; i < members.size(); ++i) {
       const RobotRecord& r = f_.robots.at(members[i]);
       const Anchor& a = where.at(members[i]).anchor;
-      if (timed[i].visits.size() == 1 && r.status != RobotStatus::Held) {
-        plans[members[i]] = r.itinerary;  // it stays where it stands: its plan as it is
+      // It stays where it stands: its plan as it is, when that ends there
+      // too (not one that drives on and comes back to its goal later).
+      if (timed[i].visits.size() == 1 && r.status != RobotStatus::Held && where.at(members[i]).at_goal) {
+        plans[members[i]] = r.itinerary;
         continue;
       }
       timing::Itinerary it;
