@@ -30,6 +30,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <numeric>
 #include <optional>
@@ -48,6 +49,12 @@ namespace {
 using namespace rail_planner;
 
 constexpr double kTimeLimit = 30.0;
+/// The coordinator's fallback: a work budget of about what kTimeLimit takes
+/// on one idle core at 1,000 robots on fab20k (about 6 million robot
+/// placements a second), so that its figures repeat, with a wall clock far
+/// above it as the safety net (a loaded machine takes several times longer).
+constexpr std::uint64_t kJointWork = 200'000'000;
+constexpr double kJointSafetyNet = 20 * kTimeLimit;
 
 const track::MovingAiMap* fab20k() {
   static std::unique_ptr<track::MovingAiMap> map;
@@ -221,7 +228,8 @@ void BM_CoordinatorFault(benchmark::State& state) {
   coordination::CoordinatorOptions options;
   options.horizon_s = horizon;
   options.joint_fallback = fallback;
-  options.joint_time_limit_s = kTimeLimit;
+  options.joint_time_limit_s = kJointSafetyNet;
+  options.joint_max_work = kJointWork;
   coordination::Coordinator seeded(grid->track, kinematics, options);
   std::vector<coordination::AdoptedRobot> adopted;
   for (std::size_t i = 0; i < robots; ++i) {
