@@ -723,14 +723,17 @@ void SimRun::syncPlan(Bot& b, common::Time t) {
   b.last_arc_m = b.model->state().arc_length_m;
   trace_.write(TraceLine(t, "plan").add("robot", b.spec.id).add("visits", static_cast<std::int64_t>(plan.visits.size()))
                    .add("arrival", plan.arrival).add("lag_s", b.model->lag()));
-  followPassOrder(b, t);  // the new reservation lifted its stop line
-  announceLag(b, t);
   if (t <= options_.window_to_s) {
     const bool touches = plan.visits.front().t_in <= options_.window_to_s && plan.visits.back().t_out >= options_.window_from_s;
     b.window_log.emplace_back(t, touches ? std::optional<timing::Itinerary>(plan) : std::nullopt);
   } else if (b.window_log.empty() || b.window_log.back().first <= options_.window_to_s) {
     b.window_log.emplace_back(t, std::nullopt);  // where the last piece of the window ends
   }
+  followPassOrder(b, t);  // the new reservation lifted its stop line
+  // Last: a lag it announces re-coordinates, which replaces the session's
+  // itineraries (`plan` no longer refers to anything) and, through took(),
+  // logs the plan it takes then after this one.
+  announceLag(b, t);
 }
 
 void SimRun::dispatched(const tasks::Assignment& a, double wall_ms) {
