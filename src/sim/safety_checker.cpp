@@ -57,21 +57,29 @@ void SafetyChecker::found(common::Time t, SafetyViolation v, std::map<Key, std::
   fresh.push_back(v);
 }
 
+std::array<common::StationIndex, 2> SafetyChecker::zonesOf(const TruePosition& p) const {
+  std::array<common::StationIndex, 2> zones{common::kNoStation, common::kNoStation};
+  if (p.station != common::kNoStation) {
+    map_->station(p.station);  // range check
+    zones[0] = p.station;
+    return zones;
+  }
+  const double reach = 0.5 * (kinematics_.station_zone_m + kinematics_.robot_length_m) - kEdge_m;
+  const double length = map_->segment(p.segment).length_m;
+  if (p.offset_m < reach) zones[0] = p.from;
+  if (length - p.offset_m < reach) zones[1] = p.to;
+  return zones;
+}
+
 std::vector<SafetyViolation> SafetyChecker::check(common::Time t, const std::vector<TruePosition>& positions) {
   ++checks_;
-  const double reach = 0.5 * (kinematics_.station_zone_m + kinematics_.robot_length_m) - kEdge_m;
   std::unordered_map<common::StationIndex, std::vector<common::RobotId>> in_zone;
   std::unordered_map<common::SegmentIndex, std::vector<const TruePosition*>> on_segment;
   for (const TruePosition& p : positions) {
-    if (p.station != common::kNoStation) {
-      map_->station(p.station);  // range check
-      in_zone[p.station].push_back(p.robot);
-      continue;
+    for (const common::StationIndex zone : zonesOf(p)) {
+      if (zone != common::kNoStation) in_zone[zone].push_back(p.robot);
     }
-    const double length = map_->segment(p.segment).length_m;
-    if (p.offset_m < reach) in_zone[p.from].push_back(p.robot);
-    if (length - p.offset_m < reach) in_zone[p.to].push_back(p.robot);
-    on_segment[p.segment].push_back(&p);
+    if (p.station == common::kNoStation) on_segment[p.segment].push_back(&p);
   }
   std::map<Key, std::size_t> now_active;
   std::vector<SafetyViolation> fresh;

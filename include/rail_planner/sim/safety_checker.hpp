@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <map>
 #include <string>
@@ -75,6 +76,14 @@ class SafetyChecker {
    * @throw std::out_of_range on a station or segment outside the map
    */
   std::vector<SafetyViolation> check(common::Time t, const std::vector<TruePosition>& positions);
+
+  /**
+   * The station zones a body at `p` is in, by the rule check() applies: its
+   * station, or an end of its segment within (L_n + L_a) / 2 of its centre.
+   * @return up to two stations; unused places are kNoStation
+   * @throw std::out_of_range on a station or segment outside the map
+   */
+  std::array<common::StationIndex, 2> zonesOf(const TruePosition& p) const;
 
   /// Every violation so far, in the order they started.
   const std::vector<SafetyViolation>& violations() const { return violations_; }

@@ -174,9 +174,9 @@ void SimRun::onSample(common::Time t) {
   for (Bot& b : bots_) {
     b.model->advanceTo(t);
     account(b);
-    trackZones(b, t);
     const MotionState s = b.model->state();
     positions.push_back({b.spec.id, s.station, s.segment, s.from, s.to, s.offset_m});
+    trackZones(b, positions.back(), t);
   }
   for (const SafetyViolation& v : safety_.check(t, positions)) {
     trace_.write(TraceLine(t, "violation").add("kind", toString(v.kind))
@@ -566,18 +566,11 @@ void SimRun::announceLag(Bot& b, common::Time t) {
 
 // ------------------------------------------------------- the pass order --
 
-void SimRun::trackZones(Bot& b, common::Time t) {
-  // The zones its body is in (the safety checker's rule: the centre within
-  // (L_n + L_a) / 2 of the station), from its true position.
-  const MotionState s = b.model->state();
+void SimRun::trackZones(Bot& b, const TruePosition& where, common::Time t) {
+  // The zones its body is in, by the safety checker's own rule.
   std::set<common::StationIndex> now;
-  if (s.station != common::kNoStation) {
-    now.insert(s.station);
-  } else if (s.segment != common::kNoSegment) {
-    const track::Kinematics& k = scenario_.workshop.kinematics;
-    const double reach = 0.5 * (k.station_zone_m + k.robot_length_m) - 1e-6;
-    if (s.offset_m < reach) now.insert(s.from);
-    if (session_.map().segment(s.segment).length_m - s.offset_m < reach) now.insert(s.to);
+  for (const common::StationIndex zone : safety_.zonesOf(where)) {
+    if (zone != common::kNoStation) now.insert(zone);
   }
   for (const common::StationIndex z : b.zones) {
     if (now.count(z) == 0) b.left_at[z] = t;

@@ -86,7 +86,7 @@ class SimRun {
   void account(Bot& b);
   void announceLag(Bot& b, common::Time t);
   // ---- the pass order (SimulatorOptions::pass_order)
-  void trackZones(Bot& b, common::Time t);
+  void trackZones(Bot& b, const TruePosition& where, common::Time t);
   void followPassOrder(Bot& b, common::Time t);
   /// Counts and traces a hold when b stands at its stop line and was not counted yet.
   void noteHeld(Bot& b, common::Time t);
