@@ -89,7 +89,7 @@ common::Duration MotionModel::lag(common::Duration stand_s) const {
   // its body is in, else (between zones) the front entering the next, else
   // (in the goal's zone) the arrival. What the robot lost before (a wait of
   // the plan cut short) is no lag as long as it can still make that instant.
-  const double h = 0.5 * (kinematics_.station_zone_m + kinematics_.robot_length_m);
+  const double h = zoneReach();
   double event = route_->length_m;
   for (const double s_i : route_->visit_s_m) {
     for (const double edge : {s_i - h, s_i + h}) {
@@ -146,7 +146,7 @@ std::optional<MotionModel::Trajectory> MotionModel::trajectoryOf(const timing::I
   trajectory.length_m = trajectory.visit_s_m.back();
 
   const timing::WindowModel model(kinematics_);
-  const double h = 0.5 * (kinematics_.station_zone_m + kinematics_.robot_length_m);
+  const double h = zoneReach();
   auto& knots = trajectory.knots;
   const auto add = [&](Time t, double s) {
     // Neither goes back (a window shorter than its pass is rounding).
@@ -263,7 +263,7 @@ std::optional<std::string> MotionModel::setReservation(const timing::Itinerary& 
     const double past = s_ - leg.s_begin_m;
     const double length = leg.s_end_m - leg.s_begin_m;
     s = onSegment(leg.segment, leg.from == segment.a ? past : length - past);
-    const double snap = 0.5 * (kinematics_.station_zone_m + kinematics_.robot_length_m);
+    const double snap = zoneReach();
     // Near a station, that station's visit where the plan has it now beats
     // a pass of this segment far from there (the route's history: a plan
     // that reverses at the station the robot has just left behind would
@@ -321,7 +321,7 @@ std::optional<std::string> MotionModel::setReservation(const timing::Itinerary& 
 
 std::optional<std::size_t> MotionModel::nextEntry() const {
   if (!route_) return std::nullopt;
-  const double h = 0.5 * (kinematics_.station_zone_m + kinematics_.robot_length_m);
+  const double h = zoneReach();
   for (std::size_t i = 0; i < route_->visit_s_m.size(); ++i) {
     if (s_ <= route_->visit_s_m[i] - h + kSamePoint_m) return i;
   }
@@ -330,7 +330,7 @@ std::optional<std::size_t> MotionModel::nextEntry() const {
 
 bool MotionModel::atStopLine() const {
   if (!hold_) return false;
-  const double h = 0.5 * (kinematics_.station_zone_m + kinematics_.robot_length_m);
+  const double h = zoneReach();
   return std::abs(s_ - (route_->visit_s_m[*hold_] - h)) <= 1e-6;
 }
 
@@ -380,7 +380,7 @@ void MotionModel::advanceTo(Time t) {
     // nor past a stop line.
     double limit = route_->at(t);
     if (hold_) {
-      const double h = 0.5 * (kinematics_.station_zone_m + kinematics_.robot_length_m);
+      const double h = zoneReach();
       const double line = route_->visit_s_m[*hold_] - h;
       if (s_ <= line + kSamePoint_m) limit = std::min(limit, line);  // not past it already
     }

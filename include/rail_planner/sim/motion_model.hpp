@@ -221,6 +221,8 @@ class MotionModel {
   common::Time time() const { return time_; }
 
  private:
+  /// h = (L_n + L_a) / 2: how far from a station its centre is when its body touches the zone.
+  double zoneReach() const { return 0.5 * (kinematics_.station_zone_m + kinematics_.robot_length_m); }
   void checkTime(common::Time t, const char* where) const;
   /// The station its centre is at, when it is exactly at one (or has no legs to be on).
   std::optional<common::StationIndex> exactStation() const;
